@@ -1,0 +1,11 @@
+// Each evacsim subcommand registers itself on the CLI11 app.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace evacsim::app {
+
+void AddRunCommand(CLI::App& app);
+void AddBenchCommand(CLI::App& app);
+
+}  // namespace evacsim::app

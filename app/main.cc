@@ -1,0 +1,27 @@
+// evacsim: simulator and planner for robot-guided evacuation.
+#include <cstdio>
+#include <exception>
+
+#include "app/commands.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"evacsim: robot-guided evacuation with a viewpoint-constrained NMPC"};
+  app.require_subcommand(1);
+  app.get_formatter()->column_width(40);
+  evacsim::app::AddRunCommand(app);
+  evacsim::app::AddBenchCommand(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "evacsim: %s (see evacsim --help)\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "evacsim: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

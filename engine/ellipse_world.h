@@ -1,0 +1,30 @@
+// A 2D world whose free space is a union of ellipses: the open area of the
+// default scene and the bent corridor of the NMPC benchmark. Grid-map worlds
+// come with the offline map.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "guidance/ellipse.h"
+
+namespace evacsim::engine {
+
+class EllipseWorld {
+ public:
+  // Throws std::invalid_argument if there is no ellipse or one is malformed.
+  explicit EllipseWorld(std::vector<guidance::Ellipse> free_space);
+
+  bool IsFree(const Eigen::Vector2d& p) const;
+  // True when every point of the segment is free, checked every `step` m.
+  bool LineOfSight(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double step = 0.05) const;
+  const std::vector<guidance::Ellipse>& ellipses() const { return free_space_; }
+
+ private:
+  std::vector<guidance::Ellipse> free_space_;
+};
+
+// Semi-axes a, b (metres) along a frame turned by `angle` (rad).
+guidance::Ellipse MakeEllipse(const Eigen::Vector2d& center, double a, double b, double angle);
+
+}  // namespace evacsim::engine

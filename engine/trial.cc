@@ -1,0 +1,109 @@
+#include "engine/trial.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace evacsim::engine {
+
+using guidance::unicycle::State;
+
+void TrialConfig::Validate() const {
+  nmpc.Validate();
+  human.Validate();
+  auto check = [](const char* name, double v, bool ok) {
+    if (!std::isfinite(v) || !ok) {
+      throw std::invalid_argument(std::string(name) + " is invalid (got " + std::to_string(v) +
+                                  ")");
+    }
+  };
+  check("guidance.lookahead", lookahead_m, lookahead_m > 0.0);
+  check("guidance.context_sum", context_sum, context_sum >= 0.0);
+  check("sim.dt", dt_s, dt_s > 0.0);
+  check("sim.max_time", max_time_s, max_time_s > 0.0);
+  check("exit_radius", exit_radius_m, exit_radius_m > 0.0);
+  if (!human_start.position.allFinite() || !std::isfinite(human_start.yaw)) {
+    throw std::invalid_argument("start.human is not finite");
+  }
+  if (!uav_start.allFinite()) throw std::invalid_argument("start.uav is not finite");
+  if (!exit.allFinite()) throw std::invalid_argument("goal is not finite");
+}
+
+TrialResult RunTrial(const EllipseWorld& world, const guidance::Route& route,
+                     const TrialConfig& config, std::unique_ptr<guidance::NmpcSolver> solver,
+                     const StepObserver& observer) {
+  config.Validate();
+  guidance::Guide guide(config.nmpc, std::move(solver));
+  guide.set_warm_start(config.warm_start);
+  guidance::RouteFollower follower(route, config.lookahead_m);
+  ConeHuman human(config.human, config.human_start);
+  const auto los = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return world.LineOfSight(a, b);
+  };
+  const auto free = [&](const Eigen::Vector2d& p) { return world.IsFree(p); };
+
+  TrialResult result;
+  const int max_steps = static_cast<int>(std::ceil(config.max_time_s / config.dt_s));
+  result.steps.reserve(max_steps + 1);
+  State uav = config.uav_start;
+  Pose2 last_seen = config.human_start;  // the pair starts together
+  guidance::NmpcInput input;
+  input.context_sum = config.context_sum;
+  int visible_steps = 0;
+
+  for (int i = 0; i < max_steps; ++i) {
+    TrialStep step;
+    step.t = i * config.dt_s;
+    // 1. Observe: the UAV sees the human with a clear line of sight.
+    step.uav_sees_human = los(uav.head<2>(), human.pose().position);
+    if (step.uav_sees_human) last_seen = human.pose();
+    // 2. Plan.
+    input.initial = uav;
+    input.human = last_seen.position;
+    input.human_yaw = last_seen.yaw;
+    follower.Update(uav.head<2>(), &input);
+    const guidance::GuideCommand& cmd = guide.Step(input, config.dt_s);
+    step.leg = follower.leg();
+    step.status = cmd.status;
+    step.source = cmd.source;
+    step.iterations = guide.last_solve().iterations;
+    step.solve_ms = guide.last_solve().solve_ms;
+    // 3. Fly the plan's first-order hold over the period.
+    uav = guidance::unicycle::Rk4Step(uav, guide.ControlAt(0.0), guide.ControlAt(config.dt_s),
+                                      config.dt_s);
+    // 4. The human reacts to what it sees.
+    human.Step(uav.head<2>(), los, free, config.dt_s);
+    // 5. Metrics.
+    step.human = human.pose();
+    step.uav = uav;
+    step.visible = human.saw_agent();
+    step.collision = !world.IsFree(uav.head<2>());
+    visible_steps += step.visible ? 1 : 0;
+    result.collisions += step.collision ? 1 : 0;
+    result.steps.push_back(step);
+    if (observer) observer(guide, step);
+    if ((human.pose().position - config.exit).norm() <= config.exit_radius_m) {
+      result.reached = true;
+      break;
+    }
+  }
+  result.tmt_s = static_cast<double>(result.steps.size()) * config.dt_s;
+  result.attention_rate =
+      result.steps.empty() ? 0.0 : static_cast<double>(visible_steps) / result.steps.size();
+  result.guide = guide.stats();
+  return result;
+}
+
+double Percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const double pos = std::clamp(q, 0.0, 1.0) * (v.size() - 1);
+  const size_t lo = static_cast<size_t>(pos);
+  const size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (pos - lo) * (v[hi] - v[lo]);
+}
+
+double Median(std::vector<double> v) { return Percentile(std::move(v), 0.5); }
+
+}  // namespace evacsim::engine

@@ -1,0 +1,69 @@
+// One closed-loop guided evacuation in a 2D world: each control period the
+// UAV observes, the guide plans, the UAV flies, the human reacts, and the
+// metrics take the step (DESIGN.md, "Layers").
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "engine/cone_human.h"
+#include "engine/ellipse_world.h"
+#include "guidance/guide.h"
+#include "guidance/route_follower.h"
+
+namespace evacsim::engine {
+
+struct TrialConfig {
+  guidance::NmpcParams nmpc;
+  double lookahead_m = 3.0;   // sequential goal distance (RouteFollower)
+  double context_sum = 0.0;   // sum of P_context in range (turning points come with the map)
+  ConeHumanParams human;
+  Pose2 human_start;
+  guidance::unicycle::State uav_start = guidance::unicycle::State::Zero();
+  Eigen::Vector2d exit = Eigen::Vector2d::Zero();
+  double dt_s = 0.1;
+  double max_time_s = 300.0;
+  double exit_radius_m = 1.0;  // TMT ends when the human is this close to the exit
+  std::uint64_t seed = 0;
+  bool warm_start = true;
+
+  void Validate() const;  // throws std::invalid_argument naming the field
+};
+
+struct TrialStep {
+  double t = 0.0;
+  Pose2 human;
+  guidance::unicycle::State uav = guidance::unicycle::State::Zero();
+  bool visible = false;      // the human sees the UAV (attention)
+  bool uav_sees_human = false;
+  int leg = 0;               // route leg, i.e. the sequential goal index
+  guidance::SolveStatus status = guidance::SolveStatus::kSolverError;
+  guidance::CommandSource source = guidance::CommandSource::kBrake;
+  int iterations = 0;
+  double solve_ms = 0.0;
+  bool collision = false;
+};
+
+struct TrialResult {
+  bool reached = false;
+  double tmt_s = 0.0;          // time until the human is within exit_radius (or the cap)
+  double attention_rate = 0.0; // fraction of steps in which the human sees the UAV
+  int collisions = 0;          // steps with the UAV centre outside free space
+  guidance::GuideStats guide;
+  std::vector<TrialStep> steps;
+};
+
+// Called after each step with the guide that planned it (for benchmarks).
+using StepObserver = std::function<void(const guidance::Guide&, const TrialStep&)>;
+
+TrialResult RunTrial(const EllipseWorld& world, const guidance::Route& route,
+                     const TrialConfig& config, std::unique_ptr<guidance::NmpcSolver> solver,
+                     const StepObserver& observer = {});
+
+double Median(std::vector<double> values);
+double Percentile(std::vector<double> values, double q);  // q in [0, 1], linear
+
+}  // namespace evacsim::engine

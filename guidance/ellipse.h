@@ -1,0 +1,28 @@
+// An obstacle-free ellipse of the offline map.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+
+namespace evacsim::guidance {
+
+// The set {p : (p - center)^T shape (p - center) <= 1}, in metres.
+struct Ellipse {
+  Eigen::Vector2d center = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d shape = Eigen::Matrix2d::Identity();
+
+  // (p - center)^T shape (p - center): below 1 inside, 1 on the boundary.
+  double Level(const Eigen::Vector2d& p) const {
+    const Eigen::Vector2d d = p - center;
+    return d.dot(shape * d);
+  }
+  bool Contains(const Eigen::Vector2d& p, double tolerance = 0.0) const {
+    return Level(p) <= 1.0 + tolerance;
+  }
+};
+
+// Throws std::invalid_argument naming `name` unless the centre is finite and
+// the shape matrix is finite, symmetric and positive definite.
+void ValidateEllipse(const Ellipse& ellipse, const std::string& name);
+
+}  // namespace evacsim::guidance

@@ -1,0 +1,98 @@
+#include "guidance/guide.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "guidance/warm_start.h"
+
+namespace evacsim::guidance {
+
+const char* ToString(CommandSource source) {
+  switch (source) {
+    case CommandSource::kPlan: return "plan";
+    case CommandSource::kFallbackPlan: return "fallback_plan";
+    case CommandSource::kBrake: return "brake";
+  }
+  return "unknown";
+}
+
+Guide::Guide(const NmpcParams& params, std::unique_ptr<NmpcSolver> solver)
+    : problem_(params), solver_(std::move(solver)) {
+  if (!solver_) throw std::invalid_argument("Guide needs a solver");
+  results_[0].Resize(problem_);
+  results_[1].Resize(problem_);
+  start_.Resize(problem_);
+}
+
+void Guide::Reset() {
+  has_plan_ = false;
+  plan_age_s_ = 0.0;
+  stats_ = {};
+  command_ = {};
+}
+
+const GuideCommand& Guide::Step(const NmpcInput& input, double since_last_s) {
+  ++stats_.steps;
+  if (has_plan_) plan_age_s_ += std::isfinite(since_last_s) ? std::max(0.0, since_last_s) : 0.0;
+  const int slot = has_plan_ ? 1 - plan_ : plan_;
+
+  if (!CheckInput(input).empty()) {
+    ++stats_.invalid_inputs;
+    command_.status = SolveStatus::kInvalidInput;
+  } else {
+    if (has_plan_ && warm_start_) {
+      ShiftIterate(problem_, results_[plan_].iterate, plan_age_s_, input.initial, &start_);
+    } else {
+      ColdStart(problem_, input.initial, &start_);
+    }
+    problem_.SetInput(input, problem_.ChooseSwitchStep(input.next, start_.z.data()));
+    solver_->Solve(problem_, start_, &results_[slot]);
+    ++stats_.solves;
+    last_ = slot;
+    command_.status = results_[slot].status;
+  }
+
+  if (IsUsable(command_.status)) {
+    plan_ = slot;
+    has_plan_ = true;
+    plan_age_s_ = 0.0;
+    command_.source = CommandSource::kPlan;
+  } else {
+    ++stats_.fallbacks;
+    const double horizon = problem_.params().horizon_s;
+    if (has_plan_ && plan_age_s_ < horizon - problem_.params().step_s()) {
+      command_.source = CommandSource::kFallbackPlan;
+    } else {
+      has_plan_ = false;
+      ++stats_.brakes;
+      command_.source = CommandSource::kBrake;
+      Brake(input.initial);
+    }
+  }
+  command_.control = ControlAt(0.0);
+  return command_;
+}
+
+void Guide::Brake(const unicycle::State& w) {
+  // Take out speed and turn rate over about half a second, within the bounds.
+  constexpr double kBrakeTime = 0.5;
+  const UnicycleBounds& b = problem_.params().bounds;
+  brake_.setZero();
+  if (!w.allFinite()) return;
+  brake_[unicycle::kA] = std::clamp(-w[unicycle::kV] / kBrakeTime, -b.a_max, b.a_max);
+  brake_[unicycle::kAlpha] =
+      std::clamp(-w[unicycle::kOmega] / kBrakeTime, -b.alpha_max, b.alpha_max);
+}
+
+unicycle::Control Guide::ControlAt(double t) const {
+  if (command_.source == CommandSource::kBrake || !has_plan_) return brake_;
+  const SolveResult& plan = results_[plan_];
+  const int n = problem_.steps();
+  const double pos = std::clamp((plan_age_s_ + t) / problem_.params().step_s(), 0.0,
+                                static_cast<double>(n));
+  const int j = std::min(static_cast<int>(pos), n - 1);
+  const double s = pos - j;
+  return (1.0 - s) * plan.controls.col(j) + s * plan.controls.col(j + 1);
+}
+
+}  // namespace evacsim::guidance

@@ -1,0 +1,74 @@
+// The receding-horizon guide: solves the NMPC once per control period,
+// warm-started from its previous plan, and never fails to give a command.
+#pragma once
+
+#include <memory>
+
+#include "guidance/nmpc_problem.h"
+#include "guidance/nmpc_solver.h"
+#include "guidance/solve_result.h"
+
+namespace evacsim::guidance {
+
+enum class CommandSource {
+  kPlan,          // this period's solve succeeded
+  kFallbackPlan,  // it failed; the previous plan, moved on in time
+  kBrake,         // it failed and no plan is left: slow to a hover
+};
+const char* ToString(CommandSource source);
+
+struct GuideCommand {
+  SolveStatus status = SolveStatus::kSolverError;  // of this period's solve
+  CommandSource source = CommandSource::kBrake;
+  unicycle::Control control = unicycle::Control::Zero();  // at the start of the period
+};
+
+struct GuideStats {
+  int steps = 0;
+  int solves = 0;       // solver calls (an invalid input is not solved)
+  int fallbacks = 0;    // periods not flown on a fresh plan (kFallbackPlan + kBrake)
+  int brakes = 0;
+  int invalid_inputs = 0;
+};
+
+class Guide {
+ public:
+  // Throws std::invalid_argument on bad parameters.
+  Guide(const NmpcParams& params, std::unique_ptr<NmpcSolver> solver);
+
+  // One control period. `since_last_s` is the time since the previous Step,
+  // by which the previous plan is moved on. Never throws; does not allocate
+  // in this code (the solver backend may).
+  const GuideCommand& Step(const NmpcInput& input, double since_last_s);
+  // The command's control t seconds into the period: the plan's first-order
+  // hold, or the braking control.
+  unicycle::Control ControlAt(double t) const;
+
+  // Off: every solve starts cold (for benchmarks and comparisons).
+  void set_warm_start(bool on) { warm_start_ = on; }
+  void Reset();
+
+  const NmpcProblem& problem() const { return problem_; }
+  const NmpcSolver& solver() const { return *solver_; }
+  const SolveResult& last_solve() const { return results_[last_]; }
+  // The plan being flown, if any (valid until the next Step).
+  const SolveResult* plan() const { return has_plan_ ? &results_[plan_] : nullptr; }
+  const GuideStats& stats() const { return stats_; }
+
+ private:
+  void Brake(const unicycle::State& state);
+
+  NmpcProblem problem_;
+  std::unique_ptr<NmpcSolver> solver_;
+  SolveResult results_[2];  // the plan flown and the one being solved
+  int plan_ = 0, last_ = 0;
+  bool has_plan_ = false;
+  double plan_age_s_ = 0.0;  // time since the plan's knot 0
+  Iterate start_;
+  bool warm_start_ = true;
+  GuideCommand command_;
+  unicycle::Control brake_ = unicycle::Control::Zero();
+  GuideStats stats_;
+};
+
+}  // namespace evacsim::guidance

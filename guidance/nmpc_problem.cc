@@ -1,0 +1,392 @@
+#include "guidance/nmpc_problem.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <map>
+#include <utility>
+
+#include "guidance/stage_cost.h"
+
+namespace evacsim::guidance {
+
+using unicycle::Control;
+using unicycle::Knot;
+using unicycle::kNu;
+using unicycle::kNx;
+using unicycle::kNz;
+using unicycle::State;
+
+namespace {
+
+constexpr int kNl = 2 * kNz;  // local variables of one interval: [z_k; z_k+1]
+using LocalRow = Eigen::Matrix<double, 1, kNl>;
+using LocalJac = Eigen::Matrix<double, kNx, kNl>;
+using LocalHess = Eigen::Matrix<double, kNl, kNl>;
+
+// Local indices (0..13) of the interval variables.
+enum Local {
+  kX0 = 0, kY0, kTh0, kV0, kOm0, kA0, kAl0,
+  kX1, kY1, kTh1, kV1, kOm1, kA1, kAl1
+};
+
+// Structural columns of each defect row: x and y depend on the position,
+// heading and speed at both ends and, through the midpoint, on omega and a;
+// theta, v and omega are linear.
+const std::array<std::vector<int>, kNx> kDefectColumns = {{
+    {kX0, kTh0, kV0, kOm0, kA0, kX1, kTh1, kV1, kOm1, kA1},
+    {kY0, kTh0, kV0, kOm0, kA0, kY1, kTh1, kV1, kOm1, kA1},
+    {kTh0, kOm0, kAl0, kTh1, kOm1, kAl1},
+    {kV0, kA0, kV1, kA1},
+    {kOm0, kAl0, kOm1, kAl1},
+}};
+// The midpoint position depends on x, y, theta and v at both ends.
+const std::vector<int> kMidpointColumns = {kX0, kY0, kTh0, kV0, kX1, kY1, kTh1, kV1};
+
+// The defect Hessian: the heading group (theta, omega: through theta_c) with
+// itself and with the speed group (v, a: through v_c). v_c * cos(theta_c) is
+// linear in v_c, so speed-with-speed is structurally zero.
+bool DefectHessianEntry(int i, int j) {
+  auto heading = [](int l) { return l == kTh0 || l == kOm0 || l == kTh1 || l == kOm1; };
+  auto speed = [](int l) { return l == kV0 || l == kA0 || l == kV1 || l == kA1; };
+  return (heading(i) && (heading(j) || speed(j))) || (speed(i) && heading(j));
+}
+
+bool MidpointHessianEntry(int i, int j) {
+  auto in = [](int l) {
+    return std::find(kMidpointColumns.begin(), kMidpointColumns.end(), l) !=
+           kMidpointColumns.end();
+  };
+  return in(i) && in(j);
+}
+
+Knot KnotAt(const double* z, int k) { return Eigen::Map<const Knot>(z + kNz * k); }
+
+// The Hermite-Simpson midpoint of one interval and its derivatives.
+struct Midpoint {
+  Knot z0, z1, zc;
+  State f0, f1, fc;
+  unicycle::Jacobian j0, j1, jc;
+  Eigen::Matrix<double, kNz, kNl> dzc;  // d z_c / d [z0; z1]
+};
+
+Midpoint MakeMidpoint(const Knot& z0, const Knot& z1, double h) {
+  Midpoint m;
+  m.z0 = z0;
+  m.z1 = z1;
+  m.f0 = unicycle::Dynamics(z0);
+  m.f1 = unicycle::Dynamics(z1);
+  m.j0 = unicycle::DynamicsJacobian(z0);
+  m.j1 = unicycle::DynamicsJacobian(z1);
+  // Cubic state: w_c = (w0 + w1) / 2 + h / 8 (f0 - f1); linear control.
+  m.zc.head<kNx>() = 0.5 * (z0.head<kNx>() + z1.head<kNx>()) + h / 8.0 * (m.f0 - m.f1);
+  m.zc.tail<kNu>() = 0.5 * (z0.tail<kNu>() + z1.tail<kNu>());
+  m.fc = unicycle::Dynamics(m.zc);
+  m.jc = unicycle::DynamicsJacobian(m.zc);
+  m.dzc.setZero();
+  m.dzc.block<kNz, kNz>(0, 0).diagonal().setConstant(0.5);
+  m.dzc.block<kNz, kNz>(0, kNz).diagonal().setConstant(0.5);
+  m.dzc.block<kNx, kNz>(0, 0) += h / 8.0 * m.j0;
+  m.dzc.block<kNx, kNz>(0, kNz) -= h / 8.0 * m.j1;
+  return m;
+}
+
+// sum_j nu_j * d^2 (w_c)_j / d[z0; z1]^2 for nu over the midpoint state.
+LocalHess MidpointCurvature(const Midpoint& m, const State& nu, double h) {
+  LocalHess out = LocalHess::Zero();
+  out.block<kNz, kNz>(0, 0) = h / 8.0 * unicycle::WeightedDynamicsHessian(m.z0, nu);
+  out.block<kNz, kNz>(kNz, kNz) = -h / 8.0 * unicycle::WeightedDynamicsHessian(m.z1, nu);
+  return out;
+}
+
+// Defect  w1 - w0 - h/6 (f0 + 4 f_c + f1): the midpoint collocation condition
+// dw/dt(t_c) = f(w_c, u_c) of the cubic, multiplied by 2h/3 so that it is in
+// units of the state.
+State Defect(const Midpoint& m, double h) {
+  return m.z1.head<kNx>() - m.z0.head<kNx>() - h / 6.0 * (m.f0 + 4.0 * m.fc + m.f1);
+}
+
+LocalJac DefectJacobian(const Midpoint& m, double h) {
+  LocalJac d = LocalJac::Zero();
+  d.block<kNx, kNx>(0, 0) = -Eigen::Matrix<double, kNx, kNx>::Identity();
+  d.block<kNx, kNx>(0, kNz) = Eigen::Matrix<double, kNx, kNx>::Identity();
+  d.block<kNx, kNz>(0, 0) -= h / 6.0 * m.j0;
+  d.block<kNx, kNz>(0, kNz) -= h / 6.0 * m.j1;
+  d -= 4.0 * h / 6.0 * m.jc * m.dzc;
+  return d;
+}
+
+LocalHess DefectHessian(const Midpoint& m, const State& lambda, double h) {
+  LocalHess out = LocalHess::Zero();
+  out.block<kNz, kNz>(0, 0) = unicycle::WeightedDynamicsHessian(m.z0, lambda);
+  out.block<kNz, kNz>(kNz, kNz) = unicycle::WeightedDynamicsHessian(m.z1, lambda);
+  const State nu = m.jc.leftCols<kNx>().transpose() * lambda;
+  out += 4.0 * (m.dzc.transpose() * unicycle::WeightedDynamicsHessian(m.zc, lambda) * m.dzc +
+                MidpointCurvature(m, nu, h));
+  return -h / 6.0 * out;
+}
+
+double EllipseLevel(const Ellipse& e, const Eigen::Vector2d& p) { return e.Level(p); }
+
+LocalRow MidpointEllipseJacobian(const Midpoint& m, const Ellipse& e) {
+  const Eigen::Vector2d grad = 2.0 * e.shape * (m.zc.head<2>() - e.center);
+  return grad.transpose() * m.dzc.topRows<2>();
+}
+
+LocalHess MidpointEllipseHessian(const Midpoint& m, const Ellipse& e, double h) {
+  const Eigen::Vector2d grad = 2.0 * e.shape * (m.zc.head<2>() - e.center);
+  State nu = State::Zero();
+  nu.head<2>() = grad;
+  return m.dzc.topRows<2>().transpose() * (2.0 * e.shape) * m.dzc.topRows<2>() +
+         MidpointCurvature(m, nu, h);
+}
+
+bool Finite(const Ellipse& e) { return e.center.allFinite() && e.shape.allFinite(); }
+
+}  // namespace
+
+std::string CheckInput(const NmpcInput& in) {
+  if (!in.initial.allFinite()) return "NMPC input initial state is not finite";
+  if (!in.human.allFinite() || !std::isfinite(in.human_yaw)) {
+    return "NMPC input human pose is not finite";
+  }
+  if (!in.goal.allFinite()) return "NMPC input goal is not finite";
+  if (!std::isfinite(in.context_sum) || in.context_sum < 0.0) {
+    return "NMPC input context_sum must be finite and >= 0";
+  }
+  for (const auto& [e, name] : {std::pair{&in.current, "current"}, std::pair{&in.next, "next"}}) {
+    if (!Finite(*e)) return std::string("NMPC input ellipse ") + name + " is not finite";
+    try {
+      ValidateEllipse(*e, std::string("NMPC input ellipse ") + name);
+    } catch (const std::invalid_argument& err) {
+      return err.what();
+    }
+  }
+  return {};
+}
+
+NmpcProblem::NmpcProblem(const NmpcParams& params)
+    : params_(params), switch_step_(params.steps + 1) {
+  params_.Validate();
+  h_ = params_.step_s();
+  BuildJacobianPattern();
+  BuildHessianPattern();
+  SetInput(input_, switch_step_);
+}
+
+void NmpcProblem::SetInput(const NmpcInput& input, int switch_step) {
+  input_ = input;
+  switch_step_ = std::clamp(switch_step, 1, steps() + 1);
+  viewpoint_ = Viewpoint(input_.human, input_.human_yaw, params_.viewpoint_distance);
+}
+
+int NmpcProblem::ChooseSwitchStep(const Ellipse& next, const double* z_warm) const {
+  for (int k = 1; k <= steps(); ++k) {
+    if (next.Contains(Eigen::Map<const Eigen::Vector2d>(z_warm + KnotOffset(k)))) return k;
+  }
+  return steps() + 1;
+}
+
+double NmpcProblem::StepWeight(int k) const { return 1.0 - std::pow(params_.gamma, k); }
+
+void NmpcProblem::VariableBounds(double* lo, double* hi) const {
+  const UnicycleBounds& b = params_.bounds;
+  for (int k = 0; k <= steps(); ++k) {
+    double* l = lo + KnotOffset(k);
+    double* u = hi + KnotOffset(k);
+    std::fill(l, l + kNx, -kInfinity);
+    std::fill(u, u + kNx, kInfinity);
+    // w_0 is fixed by its equality constraint; bounding it too would make a
+    // measured state slightly outside W infeasible.
+    if (k > 0) {
+      l[unicycle::kV] = b.v_min;
+      u[unicycle::kV] = b.v_max;
+      l[unicycle::kOmega] = -b.omega_max;
+      u[unicycle::kOmega] = b.omega_max;
+    }
+    l[kNx + unicycle::kA] = -b.a_max;
+    u[kNx + unicycle::kA] = b.a_max;
+    l[kNx + unicycle::kAlpha] = -b.alpha_max;
+    u[kNx + unicycle::kAlpha] = b.alpha_max;
+  }
+}
+
+void NmpcProblem::ConstraintBounds(double* lo, double* hi) const {
+  const int equalities = kNx * (steps() + 1);
+  std::fill(lo, lo + equalities, 0.0);
+  std::fill(hi, hi + equalities, 0.0);
+  std::fill(lo + equalities, lo + num_constraints(), -kInfinity);
+  std::fill(hi + equalities, hi + num_constraints(), 1.0);
+}
+
+double NmpcProblem::Objective(const double* z) const {
+  StageCostInput in{viewpoint_, input_.goal, params_.beta, params_.c, 0.0, input_.context_sum};
+  double f = 0.0;
+  for (int k = 0; k <= steps(); ++k) {
+    const Knot zk = KnotAt(z, k);
+    f += params_.control_weight * zk.tail<kNu>().squaredNorm();
+    if (k == 0) continue;
+    in.t_k = StepWeight(k);
+    f += StageCost(zk.head<2>(), in).value;
+  }
+  return f;
+}
+
+void NmpcProblem::ObjectiveGradient(const double* z, double* grad) const {
+  StageCostInput in{viewpoint_, input_.goal, params_.beta, params_.c, 0.0, input_.context_sum};
+  std::fill(grad, grad + num_variables(), 0.0);
+  for (int k = 0; k <= steps(); ++k) {
+    const Knot zk = KnotAt(z, k);
+    double* g = grad + KnotOffset(k);
+    Eigen::Map<Control>{g + kNx} = 2.0 * params_.control_weight * zk.tail<kNu>();
+    if (k == 0) continue;
+    in.t_k = StepWeight(k);
+    Eigen::Map<Eigen::Vector2d>{g} = StageCost(zk.head<2>(), in).gradient;
+  }
+}
+
+void NmpcProblem::Constraints(const double* z, double* g) const {
+  Eigen::Map<State>{g} = StateAt(z, 0) - input_.initial;
+  for (int k = 0; k < steps(); ++k) {
+    const Midpoint m = MakeMidpoint(KnotAt(z, k), KnotAt(z, k + 1), h_);
+    Eigen::Map<State>{g + kNx * (k + 1)} = Defect(m, h_);
+    g[MidpointEllipseRow(k)] = EllipseLevel(ActiveEllipse(k + 1), m.zc.head<2>());
+    g[KnotEllipseRow(k + 1)] = EllipseLevel(ActiveEllipse(k + 1), m.z1.head<2>());
+  }
+}
+
+void NmpcProblem::BuildJacobianPattern() {
+  jac_rows_.clear();
+  jac_cols_.clear();
+  auto add = [this](int row, int col) {
+    jac_rows_.push_back(row);
+    jac_cols_.push_back(col);
+    return static_cast<int>(jac_rows_.size()) - 1;
+  };
+  for (int i = 0; i < kNx; ++i) add(i, i);
+  jac_defect_begin_ = static_cast<int>(jac_rows_.size());
+  jac_defect_.clear();
+  for (int k = 0; k < steps(); ++k) {
+    for (int i = 0; i < kNx; ++i) {
+      for (int col : kDefectColumns[i]) {
+        const int idx = add(kNx * (k + 1) + i, KnotOffset(k) + col);
+        if (k == 0) jac_defect_.push_back({i, col, idx - jac_defect_begin_});
+      }
+    }
+  }
+  jac_knot_begin_ = static_cast<int>(jac_rows_.size());
+  for (int k = 1; k <= steps(); ++k) {
+    add(KnotEllipseRow(k), KnotOffset(k) + unicycle::kX);
+    add(KnotEllipseRow(k), KnotOffset(k) + unicycle::kY);
+  }
+  jac_midpoint_begin_ = static_cast<int>(jac_rows_.size());
+  jac_midpoint_.clear();
+  for (int k = 0; k < steps(); ++k) {
+    for (int col : kMidpointColumns) {
+      const int idx = add(MidpointEllipseRow(k), KnotOffset(k) + col);
+      if (k == 0) jac_midpoint_.push_back({0, col, idx - jac_midpoint_begin_});
+    }
+  }
+}
+
+void NmpcProblem::JacobianValues(const double* z, double* values) const {
+  std::fill(values, values + kNx, 1.0);
+  const int defect_stride = static_cast<int>(jac_defect_.size());
+  const int midpoint_stride = static_cast<int>(jac_midpoint_.size());
+  for (int k = 0; k < steps(); ++k) {
+    const Midpoint m = MakeMidpoint(KnotAt(z, k), KnotAt(z, k + 1), h_);
+    const LocalJac d = DefectJacobian(m, h_);
+    double* out = values + jac_defect_begin_ + k * defect_stride;
+    for (const Entry& e : jac_defect_) out[e.global] = d(e.local_row, e.local_col);
+    const Ellipse& ell = ActiveEllipse(k + 1);
+    const LocalRow r = MidpointEllipseJacobian(m, ell);
+    out = values + jac_midpoint_begin_ + k * midpoint_stride;
+    for (const Entry& e : jac_midpoint_) out[e.global] = r(e.local_col);
+    const Eigen::Vector2d grad = 2.0 * ell.shape * (m.z1.head<2>() - ell.center);
+    values[jac_knot_begin_ + 2 * k] = grad.x();
+    values[jac_knot_begin_ + 2 * k + 1] = grad.y();
+  }
+}
+
+void NmpcProblem::BuildHessianPattern() {
+  std::map<std::pair<int, int>, int> index;  // (row, col), row >= col
+  hess_rows_.clear();
+  hess_cols_.clear();
+  auto at = [&](int r, int c) {
+    if (r < c) std::swap(r, c);
+    auto [it, inserted] = index.emplace(std::make_pair(r, c), static_cast<int>(hess_rows_.size()));
+    if (inserted) {
+      hess_rows_.push_back(r);
+      hess_cols_.push_back(c);
+    }
+    return it->second;
+  };
+  hess_position_.clear();
+  hess_control_.clear();
+  for (int k = 0; k <= steps(); ++k) {
+    const int o = KnotOffset(k);
+    if (k > 0) {
+      hess_position_.push_back(at(o + unicycle::kX, o + unicycle::kX));
+      hess_position_.push_back(at(o + unicycle::kY, o + unicycle::kX));
+      hess_position_.push_back(at(o + unicycle::kY, o + unicycle::kY));
+    }
+    hess_control_.push_back(at(o + kNx + unicycle::kA, o + kNx + unicycle::kA));
+    hess_control_.push_back(at(o + kNx + unicycle::kAlpha, o + kNx + unicycle::kAlpha));
+  }
+  hess_interval_.clear();
+  for (int k = 0; k < steps(); ++k) {
+    const int base = static_cast<int>(hess_interval_.size());
+    for (int i = 0; i < kNl; ++i) {
+      for (int j = 0; j <= i; ++j) {
+        if (DefectHessianEntry(i, j) || MidpointHessianEntry(i, j)) {
+          hess_interval_.push_back({i, j, at(KnotOffset(k) + i, KnotOffset(k) + j)});
+        }
+      }
+    }
+    hess_interval_stride_ = static_cast<int>(hess_interval_.size()) - base;
+  }
+}
+
+void NmpcProblem::HessianValues(const double* z, double obj_factor, const double* lambda,
+                                double* values) const {
+  std::fill(values, values + hess_rows_.size(), 0.0);
+  StageCostInput in{viewpoint_, input_.goal, params_.beta, params_.c, 0.0, input_.context_sum};
+  for (int k = 0; k <= steps(); ++k) {
+    const double g2 = obj_factor * 2.0 * params_.control_weight;
+    values[hess_control_[2 * k]] += g2;
+    values[hess_control_[2 * k + 1]] += g2;
+    if (k == 0) continue;
+    in.t_k = StepWeight(k);
+    const Eigen::Vector2d p = KnotAt(z, k).head<2>();
+    Eigen::Matrix2d hp = obj_factor * StageCost(p, in).hessian;
+    hp += lambda[KnotEllipseRow(k)] * 2.0 * ActiveEllipse(k).shape;
+    const int* idx = &hess_position_[3 * (k - 1)];
+    values[idx[0]] += hp(0, 0);
+    values[idx[1]] += hp(1, 0);
+    values[idx[2]] += hp(1, 1);
+  }
+  for (int k = 0; k < steps(); ++k) {
+    const Midpoint m = MakeMidpoint(KnotAt(z, k), KnotAt(z, k + 1), h_);
+    const LocalHess hl =
+        DefectHessian(m, Eigen::Map<const State>(lambda + kNx * (k + 1)), h_) +
+        lambda[MidpointEllipseRow(k)] * MidpointEllipseHessian(m, ActiveEllipse(k + 1), h_);
+    const Entry* e = hess_interval_.data() + k * hess_interval_stride_;
+    for (int i = 0; i < hess_interval_stride_; ++i) {
+      values[e[i].global] += hl(e[i].local_row, e[i].local_col);
+    }
+  }
+}
+
+State NmpcProblem::StateAt(const double* z, int k) const {
+  return Eigen::Map<const State>(z + KnotOffset(k));
+}
+
+Control NmpcProblem::ControlAt(const double* z, int k) const {
+  return Eigen::Map<const Control>(z + KnotOffset(k) + kNx);
+}
+
+State NmpcProblem::MidpointState(const double* z, int k) const {
+  return MakeMidpoint(KnotAt(z, k), KnotAt(z, k + 1), h_).zc.head<kNx>();
+}
+
+}  // namespace evacsim::guidance

@@ -1,0 +1,41 @@
+// The solver interface: any backend that solves an NmpcProblem.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "guidance/nmpc_problem.h"
+#include "guidance/solve_result.h"
+
+namespace evacsim::guidance {
+
+class NmpcSolver {
+ public:
+  virtual ~NmpcSolver() = default;
+  virtual const char* name() const = 0;
+  // Solves `problem` as it stands (its input set) from `start`, primal and,
+  // when start.has_duals, dual. Writes every field of *result, which must be
+  // sized for the problem. Reports failure in result->status; never throws
+  // for numerical trouble.
+  virtual void Solve(const NmpcProblem& problem, const Iterate& start, SolveResult* result) = 0;
+};
+
+// Settings of the Ipopt backend. The defaults are the measured best for
+// receding-horizon use (see README, "NMPC benchmark").
+struct IpoptSettings {
+  double tol = 1e-6;             // overall NLP error
+  double acceptable_tol = 1e-4;  // accepted after acceptable_iter iterations
+  int acceptable_iter = 5;
+  double constr_viol_tol = 1e-6;  // metres / level units: far below any margin
+  int max_iter = 150;
+  double max_cpu_s = 1.0;          // a solve that takes longer is a failure
+  double warm_mu_init = 1e-3;      // barrier parameter of a warm start
+  double warm_bound_push = 1e-5;   // how far a warm start is pushed off bounds
+  int print_level = 0;
+  std::string output_file;         // Ipopt's own log, at file_print_level 5
+  bool derivative_test = false;    // run Ipopt's second-order derivative checker
+};
+
+std::unique_ptr<NmpcSolver> MakeIpoptSolver(const IpoptSettings& settings = {});
+
+}  // namespace evacsim::guidance

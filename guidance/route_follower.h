@@ -1,0 +1,43 @@
+// Follows a route through the ellipse map leg by leg and hands the NMPC the
+// only two ellipses it sees (current and next) and the sequential goal.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "guidance/ellipse.h"
+#include "guidance/nmpc_problem.h"
+
+namespace evacsim::guidance {
+
+// Leg i is flown inside ellipses[i] toward waypoints[i], a point inside
+// ellipses[i] and ellipses[i + 1]; the last waypoint is the exit.
+struct Route {
+  std::vector<Ellipse> ellipses;
+  std::vector<Eigen::Vector2d> waypoints;
+};
+
+class RouteFollower {
+ public:
+  // lookahead_m: the sequential goal is held at most this far from the agent.
+  // A goal tens of metres away makes d_goal so large that leaving the
+  // viewpoint becomes cheaper than leading (DESIGN.md, "pitfall"); a near
+  // goal keeps the pull toward the exit comparable to the pull to the human.
+  // Throws std::invalid_argument on an empty or inconsistent route.
+  RouteFollower(Route route, double lookahead_m);
+
+  // Moves on to the next leg once the agent is inside the next ellipse, then
+  // fills input->current, next and goal.
+  void Update(const Eigen::Vector2d& agent, NmpcInput* input);
+
+  int leg() const { return leg_; }
+  int legs() const { return static_cast<int>(route_.ellipses.size()); }
+  const Route& route() const { return route_; }
+
+ private:
+  Route route_;
+  double lookahead_m_;
+  int leg_ = 0;
+};
+
+}  // namespace evacsim::guidance

@@ -1,0 +1,1 @@
+# Test sources of tests/app are listed here.

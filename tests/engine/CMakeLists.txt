@@ -1,0 +1,1 @@
+# Test sources of tests/engine are listed here.

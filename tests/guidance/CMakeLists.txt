@@ -1,0 +1,1 @@
+# Test sources of tests/guidance are listed here.
