@@ -1,7 +1,176 @@
+// evacsim bench mpc: a fixed, seeded receding-horizon run along a bent
+// corridor of ellipses, timing every warm-started solve, then the same
+// problems solved cold.
+#include <cstdio>
+#include <iostream>
+#include <map>
+#include <string>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <vector>
+
 #include "app/commands.h"
+#include "engine/ellipse_world.h"
+#include "engine/trial.h"
+#include "guidance/warm_start.h"
 
 namespace evacsim::app {
+namespace {
 
-void AddBenchCommand(CLI::App& app) { app.add_subcommand("bench", "Benchmarks"); }
+using engine::MakeEllipse;
+using guidance::Ellipse;
+
+// The point on the segment between two centres that is deepest inside both.
+Eigen::Vector2d DeepestSharedPoint(const Ellipse& a, const Ellipse& b) {
+  Eigen::Vector2d best = a.center;
+  double best_level = 1e300;
+  for (int i = 0; i <= 1000; ++i) {
+    const Eigen::Vector2d p = a.center + (b.center - a.center) * (i / 1000.0);
+    const double level = std::max(a.Level(p), b.Level(p));
+    if (level < best_level) best_level = level, best = p;
+  }
+  return best;
+}
+
+// A 3 m wide corridor with three bends (about 66 m of walking): long thin
+// ellipses along the straights and round ones in the corners, so that the
+// guide switches ellipses eleven times.
+struct Corridor {
+  std::vector<Ellipse> ellipses;
+  guidance::Route route;
+  Eigen::Vector2d exit;
+};
+
+Corridor BentCorridor() {
+  Corridor c;
+  const double w = 1.5;  // half width
+  auto straight = [&](Eigen::Vector2d a, Eigen::Vector2d b) {
+    const Eigen::Vector2d d = b - a;
+    const int pieces = static_cast<int>(std::ceil(d.norm() / 8.0));
+    for (int i = 0; i < pieces; ++i) {
+      const Eigen::Vector2d m = a + d * ((i + 0.5) / pieces);
+      c.ellipses.push_back(MakeEllipse(m, 0.5 * d.norm() / pieces + 1.6, w * 1.1,
+                                       std::atan2(d.y(), d.x())));
+    }
+  };
+  auto corner = [&](Eigen::Vector2d p) { c.ellipses.push_back(MakeEllipse(p, 2.0, 2.0, 0.0)); };
+  straight({0, 0}, {20, 0});
+  corner({21, 1});
+  straight({22, 2}, {22, 20});
+  corner({21, 21});
+  straight({20, 22}, {6, 22});
+  corner({5, 23});
+  straight({4, 24}, {4, 34});
+  c.exit = {4, 33};
+  c.route.ellipses = c.ellipses;
+  for (size_t i = 0; i + 1 < c.ellipses.size(); ++i) {
+    c.route.waypoints.push_back(DeepestSharedPoint(c.ellipses[i], c.ellipses[i + 1]));
+  }
+  c.route.waypoints.push_back(c.exit);
+  return c;
+}
+
+struct Recorded {
+  guidance::NmpcInput input;
+  int switch_step;
+};
+
+void RunMpcBench(std::uint64_t seed, const guidance::IpoptSettings& settings, bool cold) {
+  const Corridor corridor = BentCorridor();
+  engine::EllipseWorld world(corridor.ellipses);
+  engine::TrialConfig config;
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> jitter(-0.3, 0.3);
+  config.human_start = {{1.0 + jitter(rng), jitter(rng)}, 0.0};
+  config.uav_start << 3.0 + jitter(rng), jitter(rng), 0.0, 0.0, 0.0;
+  config.exit = corridor.exit;
+  config.max_time_s = 120.0;
+  config.seed = seed;
+
+  std::vector<double> warm_ms;
+  std::vector<Recorded> recorded;
+  int iterations = 0, failures = 0, switches = 0, last_leg = 0;
+  std::map<std::string, int> statuses;
+  auto observe = [&](const guidance::Guide& guide, const engine::TrialStep& step) {
+    if (step.status == guidance::SolveStatus::kInvalidInput) return;
+    warm_ms.push_back(step.solve_ms);
+    iterations += step.iterations;
+    failures += guidance::IsUsable(step.status) ? 0 : 1;
+    ++statuses[guidance::ToString(step.status)];
+    switches += step.leg != last_leg ? 1 : 0;
+    last_leg = step.leg;
+    recorded.push_back({guide.problem().input(), guide.problem().switch_step()});
+  };
+  std::fprintf(stderr, "bench mpc: seed %llu, bent corridor of %zu ellipses\n",
+               static_cast<unsigned long long>(seed), corridor.ellipses.size());
+  const engine::TrialResult trial =
+      engine::RunTrial(world, corridor.route, config, guidance::MakeIpoptSolver(settings), observe);
+
+  // The same problems from a cold start.
+  std::vector<double> cold_ms;
+  int cold_failures = 0;
+  if (cold) {
+    guidance::NmpcProblem problem(config.nmpc);
+    auto solver = guidance::MakeIpoptSolver(settings);
+    guidance::Iterate start;
+    start.Resize(problem);
+    guidance::SolveResult result;
+    result.Resize(problem);
+    for (const Recorded& r : recorded) {
+      guidance::ColdStart(problem, r.input.initial, &start);
+      problem.SetInput(r.input, r.switch_step);
+      solver->Solve(problem, start, &result);
+      cold_ms.push_back(result.solve_ms);
+      cold_failures += guidance::IsUsable(result.status) ? 0 : 1;
+    }
+  }
+
+  const nlohmann::json out = {
+      {"bench", "mpc"},
+      {"solver", "ipopt"},
+      {"seed", seed},
+      {"solves", warm_ms.size()},
+      {"median_ms", engine::Median(warm_ms)},
+      {"p95_ms", engine::Percentile(warm_ms, 0.95)},
+      {"p99_ms", engine::Percentile(warm_ms, 0.99)},
+      {"max_ms", engine::Percentile(warm_ms, 1.0)},
+      {"mean_iterations", warm_ms.empty() ? 0.0 : double(iterations) / warm_ms.size()},
+      {"failures", failures},
+      {"statuses", statuses},
+      {"fallbacks", trial.guide.fallbacks},
+      {"ellipse_switches", switches},
+      {"reached", trial.reached},
+      {"tmt_s", trial.tmt_s},
+      {"attention_rate", trial.attention_rate},
+      {"collisions", trial.collisions},
+      {"cold_median_ms", engine::Median(cold_ms)},
+      {"cold_p99_ms", engine::Percentile(cold_ms, 0.99)},
+      {"cold_failures", cold_failures},
+  };
+  std::cout << out.dump() << std::endl;
+}
+
+}  // namespace
+
+void AddBenchCommand(CLI::App& app) {
+  CLI::App* bench = app.add_subcommand("bench", "Benchmarks; the last stdout line is JSON");
+  bench->require_subcommand(1);
+  CLI::App* mpc = bench->add_subcommand(
+      "mpc", "Receding-horizon NMPC solves along a bent corridor, warm and cold");
+  static std::uint64_t seed = 1;
+  static guidance::IpoptSettings settings;
+  static bool cold = true;
+  mpc->add_option("--seed", seed, "Seed of the start jitter")->capture_default_str();
+  mpc->add_option("--tol", settings.tol, "Ipopt tol")->capture_default_str();
+  mpc->add_option("--acceptable-tol", settings.acceptable_tol, "Ipopt acceptable_tol")
+      ->capture_default_str();
+  mpc->add_option("--mu-init", settings.warm_mu_init, "Ipopt mu_init of a warm start")
+      ->capture_default_str();
+  mpc->add_option("--bound-push", settings.warm_bound_push, "Ipopt warm_start_*_push")
+      ->capture_default_str();
+  mpc->add_option("--max-iter", settings.max_iter, "Ipopt max_iter")->capture_default_str();
+  mpc->add_flag("!--no-cold", cold, "Skip the cold-start replay");
+  mpc->callback([] { RunMpcBench(seed, settings, cold); });
+}
 
 }  // namespace evacsim::app

@@ -30,6 +30,33 @@ void TrialConfig::Validate() const {
   if (!exit.allFinite()) throw std::invalid_argument("goal is not finite");
 }
 
+namespace {
+
+// Where to retract once the human is out of sight: the most recent point of
+// the UAV's own trail with a clear view of the human's last known position,
+// clear meaning the sight lines to points 0.3 m either side of the human are
+// free too (where they are free). A point that was only just in sight (the moment sight was lost)
+// would leave the pair at the edge of the occluding corner. With no such
+// point, the last known position itself.
+Eigen::Vector2d RejoinPoint(const EllipseWorld& world, const std::vector<Eigen::Vector2d>& trail,
+                            const Eigen::Vector2d& human) {
+  constexpr double kMargin = 0.3;
+  for (auto it = trail.rbegin(); it != trail.rend(); ++it) {
+    const Eigen::Vector2d d = human - *it;
+    if (d.norm() < 1e-6) return *it;
+    const Eigen::Vector2d side = Eigen::Vector2d(-d.y(), d.x()).normalized() * kMargin;
+    auto clear = [&](const Eigen::Vector2d& q) {
+      return !world.IsFree(q) || world.LineOfSight(*it, q);  // a wall beside is no test
+    };
+    if (world.LineOfSight(*it, human) && clear(human + side) && clear(human - side)) {
+      return *it;
+    }
+  }
+  return human;
+}
+
+}  // namespace
+
 TrialResult RunTrial(const EllipseWorld& world, const guidance::Route& route,
                      const TrialConfig& config, std::unique_ptr<guidance::NmpcSolver> solver,
                      const StepObserver& observer) {
@@ -50,6 +77,8 @@ TrialResult RunTrial(const EllipseWorld& world, const guidance::Route& route,
   Pose2 last_seen = config.human_start;  // the pair starts together
   guidance::NmpcInput input;
   input.context_sum = config.context_sum;
+  std::vector<Eigen::Vector2d> trail;  // UAV positions that had sight of the human
+  trail.reserve(max_steps);
   int visible_steps = 0;
 
   for (int i = 0; i < max_steps; ++i) {
@@ -57,11 +86,17 @@ TrialResult RunTrial(const EllipseWorld& world, const guidance::Route& route,
     step.t = i * config.dt_s;
     // 1. Observe: the UAV sees the human with a clear line of sight.
     step.uav_sees_human = los(uav.head<2>(), human.pose().position);
-    if (step.uav_sees_human) last_seen = human.pose();
+    if (step.uav_sees_human) {
+      last_seen = human.pose();
+      trail.push_back(uav.head<2>());
+    } else if (!input.human_lost) {
+      input.rejoin_point = RejoinPoint(world, trail, last_seen.position);
+    }
     // 2. Plan.
     input.initial = uav;
     input.human = last_seen.position;
     input.human_yaw = last_seen.yaw;
+    input.human_lost = !step.uav_sees_human;
     follower.Update(uav.head<2>(), &input);
     const guidance::GuideCommand& cmd = guide.Step(input, config.dt_s);
     step.leg = follower.leg();

@@ -20,11 +20,15 @@ using Ipopt::Number;
 // the solver, because ReOptimizeTNLP insists on the same TNLP object.
 class NmpcTnlp : public Ipopt::TNLP {
  public:
-  void Bind(const NmpcProblem* problem, const Iterate* start, SolveResult* result) {
+  void Bind(const NmpcProblem* problem, const Iterate* start, SolveResult* result,
+            std::chrono::steady_clock::time_point deadline) {
     problem_ = problem;
     start_ = start;
     result_ = result;
+    deadline_ = deadline;
+    timed_out_ = false;
   }
+  bool timed_out() const { return timed_out_; }
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac, Index& nnz_h,
                     IndexStyleEnum& style) override {
@@ -91,6 +95,15 @@ class NmpcTnlp : public Ipopt::TNLP {
     return true;
   }
 
+  // Ipopt 3.11's max_cpu_time counts from the first OptimizeTNLP, not from
+  // each ReOptimizeTNLP, so the wall-clock limit is enforced here.
+  bool intermediate_callback(Ipopt::AlgorithmMode, Index, Number, Number, Number, Number, Number,
+                             Number, Number, Number, Index, const Ipopt::IpoptData*,
+                             Ipopt::IpoptCalculatedQuantities*) override {
+    timed_out_ = std::chrono::steady_clock::now() > deadline_;
+    return !timed_out_;
+  }
+
   void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number* z_l,
                          const Number* z_u, Index m, const Number*, const Number* lambda,
                          Number obj, const Ipopt::IpoptData*,
@@ -108,6 +121,8 @@ class NmpcTnlp : public Ipopt::TNLP {
   const NmpcProblem* problem_ = nullptr;
   const Iterate* start_ = nullptr;
   SolveResult* result_ = nullptr;
+  std::chrono::steady_clock::time_point deadline_;
+  bool timed_out_ = false;
 };
 
 SolveStatus FromIpopt(Ipopt::ApplicationReturnStatus s) {
@@ -140,7 +155,6 @@ class IpoptSolver : public NmpcSolver {
     o->SetIntegerValue("acceptable_iter", settings.acceptable_iter);
     o->SetNumericValue("constr_viol_tol", settings.constr_viol_tol);
     o->SetIntegerValue("max_iter", settings.max_iter);
-    o->SetNumericValue("max_cpu_time", settings.max_cpu_s);
     o->SetIntegerValue("print_level", settings.print_level);
     o->SetStringValue("sb", "yes");  // no banner on stdout
     if (!settings.output_file.empty()) {
@@ -182,7 +196,10 @@ class IpoptSolver : public NmpcSolver {
       o->SetStringValue("warm_start_init_point", "no");
       o->SetNumericValue("mu_init", 0.1);
     }
-    tnlp_->Bind(&problem, &start, result);
+    tnlp_->Bind(&problem, &start, result,
+                std::chrono::steady_clock::now() +
+                    std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                        std::chrono::duration<double>(settings_.max_wall_s)));
     // The structure (sizes, patterns) is fixed per problem, so after the first
     // solve Ipopt re-uses its NLP objects instead of building them anew.
     const bool same_structure = structured_for_ == &problem &&
@@ -200,6 +217,7 @@ class IpoptSolver : public NmpcSolver {
     if (Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = app_->Statistics(); IsValid(stats)) {
       result->iterations = stats->IterationCount();
     }
+    if (status == Ipopt::User_Requested_Stop && tnlp_->timed_out()) return SolveStatus::kTimeLimit;
     return FromIpopt(status);
   }
 

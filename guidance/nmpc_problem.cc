@@ -151,6 +151,9 @@ std::string CheckInput(const NmpcInput& in) {
     return "NMPC input human pose is not finite";
   }
   if (!in.goal.allFinite()) return "NMPC input goal is not finite";
+  if (in.human_lost && !in.rejoin_point.allFinite()) {
+    return "NMPC input rejoin_point is not finite";
+  }
   if (!std::isfinite(in.context_sum) || in.context_sum < 0.0) {
     return "NMPC input context_sum must be finite and >= 0";
   }
@@ -177,7 +180,9 @@ NmpcProblem::NmpcProblem(const NmpcParams& params)
 void NmpcProblem::SetInput(const NmpcInput& input, int switch_step) {
   input_ = input;
   switch_step_ = std::clamp(switch_step, 1, steps() + 1);
-  viewpoint_ = Viewpoint(input_.human, input_.human_yaw, params_.viewpoint_distance);
+  viewpoint_ = input_.human_lost
+                   ? input_.goal
+                   : Viewpoint(input_.human, input_.human_yaw, params_.viewpoint_distance);
 }
 
 int NmpcProblem::ChooseSwitchStep(const Ellipse& next, const double* z_warm) const {

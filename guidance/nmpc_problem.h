@@ -35,6 +35,15 @@ struct NmpcInput {
   Ellipse current;                                    // holds the agent now
   Ellipse next;                                       // the next one on the route
   double context_sum = 0.0;                           // sum of P_context within R
+  // The agent has lost line of sight to the human. It then retracts: the
+  // goal (set by RouteFollower on the way back along the route to
+  // rejoin_point, where the agent last had a clear view of the human) is also
+  // the viewpoint until sight is regained. The paper's agent "retracts to the
+  // last known target location" (Sec. IV-B); pulling at a point behind the
+  // corner that hid the human would pin the agent against its ellipse, and
+  // hovering at the viewpoint of a stale pose can leave the pair unseen.
+  bool human_lost = false;
+  Eigen::Vector2d rejoin_point = Eigen::Vector2d::Zero();
 };
 
 // Empty when the input can be solved; otherwise a one-line reason naming the

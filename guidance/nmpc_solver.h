@@ -28,7 +28,7 @@ struct IpoptSettings {
   int acceptable_iter = 5;
   double constr_viol_tol = 1e-6;  // metres / level units: far below any margin
   int max_iter = 150;
-  double max_cpu_s = 1.0;          // a solve that takes longer is a failure
+  double max_wall_s = 0.5;         // a solve that takes longer is a failure (wall clock)
   double warm_mu_init = 1e-3;      // barrier parameter of a warm start
   double warm_bound_push = 1e-5;   // how far a warm start is pushed off bounds
   int print_level = 0;

@@ -24,13 +24,24 @@ RouteFollower::RouteFollower(Route route, double lookahead_m)
 }
 
 void RouteFollower::Update(const Eigen::Vector2d& agent, NmpcInput* input) {
-  while (leg_ + 1 < legs() && route_.ellipses[leg_ + 1].Contains(agent)) ++leg_;
-  input->current = route_.ellipses[leg_];
-  input->next = route_.ellipses[std::min(leg_ + 1, legs() - 1)];
-  const Eigen::Vector2d to_goal = route_.waypoints[leg_] - agent;
+  const auto& e = route_.ellipses;
+  Eigen::Vector2d target;
+  if (input->human_lost) {
+    const Eigen::Vector2d& rejoin = input->rejoin_point;
+    while (leg_ > 0 && !e[leg_].Contains(rejoin) && e[leg_ - 1].Contains(agent)) --leg_;
+    const bool here = leg_ == 0 || e[leg_].Contains(rejoin);
+    target = here ? rejoin : route_.waypoints[leg_ - 1];
+    input->next = e[std::max(leg_ - 1, 0)];
+  } else {
+    while (leg_ + 1 < legs() && e[leg_ + 1].Contains(agent)) ++leg_;
+    target = route_.waypoints[leg_];
+    input->next = e[std::min(leg_ + 1, legs() - 1)];
+  }
+  input->current = e[leg_];
+  const Eigen::Vector2d to_goal = target - agent;
   const double dist = to_goal.norm();
   input->goal = dist > lookahead_m_ ? Eigen::Vector2d(agent + to_goal * (lookahead_m_ / dist))
-                                    : route_.waypoints[leg_];
+                                    : target;
 }
 
 }  // namespace evacsim::guidance

@@ -27,7 +27,11 @@ class RouteFollower {
   RouteFollower(Route route, double lookahead_m);
 
   // Moves on to the next leg once the agent is inside the next ellipse, then
-  // fills input->current, next and goal.
+  // fills input->current, next and goal. While input->human_lost, the agent
+  // retracts to input->rejoin_point, behind it on the route: the goal is that
+  // point once it is in the current ellipse, and until then the waypoint
+  // shared with the previous ellipse, which is offered as the next one; the
+  // leg steps back once the agent is inside the previous ellipse.
   void Update(const Eigen::Vector2d& agent, NmpcInput* input);
 
   int leg() const { return leg_; }
