@@ -44,8 +44,11 @@ target_compile_options(evacsim_guidance PRIVATE ${EVACSIM_WARNINGS})
 
 # engine: worlds, agents, trial loop, metrics, recording.
 add_library(evacsim_engine STATIC
+  engine/atomic_file.cc
   engine/cone_human.cc
   engine/ellipse_world.cc
+  engine/scene.cc
+  engine/trajectory_log.cc
   engine/trial.cc)
 target_link_libraries(evacsim_engine PUBLIC evacsim_guidance yaml-cpp nlohmann_json::nlohmann_json)
 target_compile_options(evacsim_engine PRIVATE ${EVACSIM_WARNINGS})

@@ -1,1 +1,8 @@
 # Test sources of tests/engine are listed here.
+evacsim_test_binary(engine_tests integration
+  atomic_file_test.cc
+  cone_human_test.cc
+  scene_test.cc
+  trajectory_log_test.cc
+  trial_test.cc)
+target_link_libraries(engine_tests PRIVATE GTest::gmock)

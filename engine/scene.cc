@@ -1,0 +1,573 @@
+#include "engine/scene.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <initializer_list>
+#include <limits>
+#include <queue>
+#include <set>
+#include <sstream>
+
+namespace evacsim::engine {
+
+namespace fs = std::filesystem;
+
+const char* ToString(GuidanceMethod method) {
+  switch (method) {
+    case GuidanceMethod::kContext: return "context";
+    case GuidanceMethod::kNoContext: return "no-context";
+  }
+  return "unknown";
+}
+
+bool ParseGuidanceMethod(const std::string& text, GuidanceMethod* method) {
+  if (text == "context") {
+    *method = GuidanceMethod::kContext;
+  } else if (text == "no-context") {
+    *method = GuidanceMethod::kNoContext;
+  } else {
+    return false;
+  }
+  return true;
+}
+
+const char* ToString(HumanModel model) {
+  switch (model) {
+    case HumanModel::kCone: return "cone";
+  }
+  return "unknown";
+}
+
+fs::path Scene::Resolve(const fs::path& path) const {
+  return path.is_absolute() ? path : base_dir / path;
+}
+
+namespace {
+
+// The longest trial a scene may ask for, in steps (RunTrial reserves them).
+constexpr double kMaxSteps = 1e7;
+
+std::string Format(const Eigen::Vector2d& p) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "(%g, %g)", p.x(), p.y());
+  return buf;
+}
+
+size_t EditDistance(const std::string& a, const std::string& b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diagonal = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+// A value of the scene and the line it is on: that of its key, since the mark
+// of a missing or empty value points past it.
+struct Field {
+  YAML::Node node;
+  int line = 0;
+  bool present = false;  // a default YAML::Node is a defined null, so say it
+  explicit operator bool() const { return present; }
+};
+
+// Reads YAML nodes into values, turning every problem into a one-line
+// "FILE:LINE: problem" SceneError.
+class Reader {
+ public:
+  explicit Reader(std::string file) : file_(std::move(file)) {}
+
+  static int Line(const YAML::Node& node) {
+    const YAML::Mark mark = node.Mark();
+    return mark.is_null() ? 0 : mark.line + 1;
+  }
+
+  [[noreturn]] void Fail(int line, const std::string& problem) const {
+    throw SceneError(file_ + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": " +
+                     problem);
+  }
+
+  // `f` must be a mapping whose keys are all in `allowed`, each once.
+  // `where` names it in messages, e.g. "human" ("" for the whole scene).
+  void CheckMap(const Field& f, const std::string& where,
+                std::initializer_list<const char*> allowed) const {
+    const std::string quoted = where.empty() ? "the scene" : "'" + where + "'";
+    if (!f.node.IsMap()) Fail(f.line, quoted + " must be a mapping of keys to values");
+    std::set<std::string> seen;
+    for (const auto& entry : f.node) {
+      const YAML::Node& key = entry.first;
+      if (!key.IsScalar()) Fail(Line(key), "keys in " + quoted + " must be plain names");
+      const std::string name = key.Scalar();
+      if (std::find_if(allowed.begin(), allowed.end(), [&](const char* a) { return name == a; }) ==
+          allowed.end()) {
+        std::string hint;
+        size_t best = 3;  // suggest only near misses
+        for (const char* a : allowed) {
+          const size_t d = EditDistance(name, a);
+          if (d < best) best = d, hint = std::string(" (did you mean '") + a + "'?)";
+        }
+        Fail(Line(key), "unknown key '" + name + "' in " + quoted + hint);
+      }
+      if (!seen.insert(name).second) Fail(Line(key), "duplicate key '" + name + "' in " + quoted);
+    }
+  }
+
+  // The value of `key` in a checked mapping, with the key's line; undefined
+  // when absent.
+  static Field Get(const Field& map, const char* key) {
+    for (const auto& entry : map.node) {
+      if (entry.first.Scalar() == key) return Field{entry.second, Line(entry.first), true};
+    }
+    return Field{};
+  }
+  Field Required(const Field& map, const char* key, const std::string& where) const {
+    const Field f = Get(map, key);
+    if (!f) {
+      Fail(map.line, "missing key '" + std::string(key) + "'" +
+                         (where.empty() ? std::string() : " in '" + where + "'"));
+    }
+    return f;
+  }
+  // Element i of a sequence, on its own line unless it is empty.
+  static Field Element(const Field& seq, size_t i) {
+    const YAML::Node node = seq.node[i];
+    const int line = Line(node);
+    return Field{node, node.IsNull() || line == 0 ? seq.line : line, true};
+  }
+
+  static std::string Got(const YAML::Node& node) {
+    if (node.IsNull()) return "nothing";
+    if (node.IsSequence()) return "a list of " + std::to_string(node.size());
+    if (node.IsMap()) return "a mapping";
+    return "'" + node.Scalar() + "'";
+  }
+
+  double Number(const Field& f, const std::string& name) const {
+    double value = 0.0;
+    bool ok = f.node.IsScalar();
+    if (ok) {
+      try {
+        value = f.node.as<double>();
+      } catch (const YAML::Exception&) {
+        ok = false;
+      }
+    }
+    if (!ok) Fail(f.line, "'" + name + "' must be a number (got " + Got(f.node) + ")");
+    if (!std::isfinite(value)) {
+      Fail(f.line, "'" + name + "' must be a finite number (got " + Got(f.node) + ")");
+    }
+    return value;
+  }
+
+  // A number that satisfies `ok`; `rule` says what that means, e.g. "> 0".
+  template <typename Predicate>
+  double Number(const Field& f, const std::string& name, const char* rule, Predicate ok) const {
+    const double value = Number(f, name);
+    if (!ok(value)) Fail(f.line, "'" + name + "' must be " + rule + " (got " + Got(f.node) + ")");
+    return value;
+  }
+  double Positive(const Field& f, const std::string& name) const {
+    return Number(f, name, "> 0", [](double v) { return v > 0.0; });
+  }
+  double NonNegative(const Field& f, const std::string& name) const {
+    return Number(f, name, ">= 0", [](double v) { return v >= 0.0; });
+  }
+
+  int Integer(const Field& f, const std::string& name) const {
+    int value = 0;
+    bool ok = f.node.IsScalar();
+    if (ok) {
+      try {
+        value = f.node.as<int>();
+      } catch (const YAML::Exception&) {
+        ok = false;
+      }
+    }
+    if (!ok) Fail(f.line, "'" + name + "' must be an integer (got " + Got(f.node) + ")");
+    return value;
+  }
+
+  std::uint64_t Unsigned(const Field& f, const std::string& name) const {
+    std::uint64_t value = 0;
+    bool ok = f.node.IsScalar() && !f.node.Scalar().empty() && f.node.Scalar()[0] != '-';
+    if (ok) {
+      try {
+        value = f.node.as<std::uint64_t>();
+      } catch (const YAML::Exception&) {
+        ok = false;
+      }
+    }
+    if (!ok) Fail(f.line, "'" + name + "' must be an integer >= 0 (got " + Got(f.node) + ")");
+    return value;
+  }
+
+  std::string String(const Field& f, const std::string& name) const {
+    if (!f.node.IsScalar()) Fail(f.line, "'" + name + "' must be a name (got " + Got(f.node) + ")");
+    return f.node.Scalar();
+  }
+
+  // A list of exactly `size` finite numbers; `form` shows it, e.g. "[x, y]".
+  Eigen::VectorXd Vector(const Field& f, const std::string& name, int size,
+                         const char* form) const {
+    if (!f.node.IsSequence() || static_cast<int>(f.node.size()) != size) {
+      Fail(f.line, "'" + name + "' must be " + form + ", a list of " + std::to_string(size) +
+                       " numbers (got " + Got(f.node) + ")");
+    }
+    Eigen::VectorXd v(size);
+    for (int i = 0; i < size; ++i) {
+      v[i] = Number(Element(f, i), name + "[" + std::to_string(i) + "]");
+    }
+    return v;
+  }
+
+ private:
+  std::string file_;
+};
+
+void ReadWorld(const Reader& r, const Field& world_field, SceneWorld* world) {
+  r.CheckMap(world_field, "world", {"ellipses", "map", "mesh"});
+  for (const char* later : {"map", "mesh"}) {
+    if (const Field f = Reader::Get(world_field, later)) {
+      r.Fail(f.line, std::string("'world.") + later +
+                         "' is not supported yet; describe the free space with "
+                         "'world.ellipses'");
+    }
+  }
+  const Field ellipses = r.Required(world_field, "ellipses", "world");
+  if (!ellipses.node.IsSequence() || ellipses.node.size() == 0) {
+    r.Fail(ellipses.line, "'world.ellipses' must be a non-empty list of {center, axes, angle_deg}");
+  }
+  world->kind = WorldKind::kEllipses;
+  world->ellipses.clear();
+  for (size_t i = 0; i < ellipses.node.size(); ++i) {
+    const Field e = Reader::Element(ellipses, i);
+    const std::string where = "world.ellipses[" + std::to_string(i) + "]";
+    r.CheckMap(e, where, {"center", "axes", "angle_deg"});
+    EllipseSpec spec;
+    spec.line = e.line;
+    spec.center = r.Vector(r.Required(e, "center", where), where + ".center", 2, "[x, y]");
+    const Field axes = r.Required(e, "axes", where);
+    spec.axes = r.Vector(axes, where + ".axes", 2, "[a, b]");
+    for (int k = 0; k < 2; ++k) {
+      if (!(spec.axes[k] > 0.0)) {
+        r.Fail(Reader::Element(axes, k).line, "'" + where +
+                                                  ".axes' must be two semi-axes > 0 (got " +
+                                                  Reader::Got(axes.node[k]) + ")");
+      }
+    }
+    if (const Field f = Reader::Get(e, "angle_deg")) {
+      spec.angle_deg = r.Number(f, where + ".angle_deg");
+    }
+    world->ellipses.push_back(spec);
+  }
+}
+
+Pose2 ReadPose(const Reader& r, const Field& f, const std::string& name) {
+  const Eigen::VectorXd v = r.Vector(f, name, 3, "[x, y, yaw]");
+  Pose2 pose;
+  pose.position = v.head<2>();
+  pose.yaw = v[2];
+  return pose;
+}
+
+void ReadGuidance(const Reader& r, const Field& map, SceneGuidance* g) {
+  r.CheckMap(map, "guidance",
+             {"method", "viewpoint_distance", "control_weight", "lookahead", "beta", "c", "gamma",
+              "steps", "horizon", "v_max", "omega_max", "a_max", "alpha_max", "context_sum"});
+  if (const Field f = Reader::Get(map, "method")) {
+    const std::string text = r.String(f, "guidance.method");
+    if (text == "hand-off") r.Fail(f.line, "'guidance.method' hand-off is not supported yet");
+    if (!ParseGuidanceMethod(text, &g->method)) {
+      r.Fail(f.line, "'guidance.method' must be context or no-context (got '" + text + "')");
+    }
+  }
+  guidance::NmpcParams& p = g->nmpc;
+  const auto get = [&](const char* key, double* out, bool positive) {
+    if (const Field f = Reader::Get(map, key)) {
+      const std::string name = std::string("guidance.") + key;
+      *out = positive ? r.Positive(f, name) : r.NonNegative(f, name);
+    }
+  };
+  get("viewpoint_distance", &p.viewpoint_distance, false);
+  get("control_weight", &p.control_weight, false);
+  get("lookahead", &g->lookahead_m, true);
+  get("beta", &p.beta, false);
+  get("c", &p.c, false);
+  if (const Field f = Reader::Get(map, "gamma")) {
+    p.gamma = r.Number(f, "guidance.gamma", "in [0, 1]", [](double v) { return v >= 0 && v <= 1; });
+  }
+  if (const Field f = Reader::Get(map, "steps")) {
+    p.steps = r.Integer(f, "guidance.steps");
+    if (p.steps < 2)
+      r.Fail(f.line, "'guidance.steps' must be >= 2 (got " + Reader::Got(f.node) + ")");
+  }
+  get("horizon", &p.horizon_s, true);
+  get("v_max", &p.bounds.v_max, true);
+  get("omega_max", &p.bounds.omega_max, true);
+  get("a_max", &p.bounds.a_max, true);
+  get("alpha_max", &p.bounds.alpha_max, true);
+  get("context_sum", &g->context_sum, false);
+}
+
+void ReadHuman(const Reader& r, const Field& map, SceneHuman* h) {
+  r.CheckMap(map, "human", {"model", "fov_deg", "range", "speed", "stop_distance", "scan_rate"});
+  if (const Field f = Reader::Get(map, "model")) {
+    const std::string text = r.String(f, "human.model");
+    if (text == "vision" || text == "keys") {
+      r.Fail(f.line, "'human.model' " + text + " is not supported yet (only cone)");
+    }
+    if (text != "cone") r.Fail(f.line, "'human.model' must be cone (got '" + text + "')");
+    h->model = HumanModel::kCone;
+  }
+  ConeHumanParams& c = h->cone;
+  if (const Field f = Reader::Get(map, "fov_deg")) {
+    c.fov_deg =
+        r.Number(f, "human.fov_deg", "in (0, 360]", [](double v) { return v > 0 && v <= 360; });
+  }
+  if (const Field f = Reader::Get(map, "range")) c.range_m = r.Positive(f, "human.range");
+  if (const Field f = Reader::Get(map, "speed")) c.speed_mps = r.NonNegative(f, "human.speed");
+  if (const Field f = Reader::Get(map, "stop_distance")) {
+    c.stop_distance_m = r.NonNegative(f, "human.stop_distance");
+  }
+  if (const Field f = Reader::Get(map, "scan_rate")) {
+    c.scan_rate_rps = r.NonNegative(f, "human.scan_rate");
+  }
+}
+
+void ReadSim(const Reader& r, const Field& map, SceneSim* s) {
+  r.CheckMap(map, "sim", {"dt", "max_time", "seed"});
+  if (const Field f = Reader::Get(map, "dt")) s->dt_s = r.Positive(f, "sim.dt");
+  if (const Field f = Reader::Get(map, "max_time")) s->max_time_s = r.Positive(f, "sim.max_time");
+  if (const Field f = Reader::Get(map, "seed")) s->seed = r.Unsigned(f, "sim.seed");
+  if (s->max_time_s / s->dt_s > kMaxSteps) {
+    r.Fail(map.line, "'sim.max_time' / 'sim.dt' must be at most " +
+                         std::to_string(static_cast<long>(kMaxSteps)) + " steps");
+  }
+}
+
+void ReadScene(const Reader& r, const YAML::Node& root_node, Scene* scene) {
+  if (root_node.IsNull()) r.Fail(0, "the scene is empty (expected world, goal and start)");
+  const Field root{root_node, 0, true};  // a missing top-level key has no line
+  r.CheckMap(root, "", {"world", "goal", "start", "guidance", "human", "sim"});
+  ReadWorld(r, r.Required(root, "world", ""), &scene->world);
+  const Field goal = r.Required(root, "goal", "");
+  scene->goal = r.Vector(goal, "goal", 2, "[x, y]");
+  scene->lines.goal = goal.line;
+  const Field start = r.Required(root, "start", "");
+  r.CheckMap(start, "start", {"human", "uav"});
+  const Field human = r.Required(start, "human", "start");
+  const Field uav = r.Required(start, "uav", "start");
+  scene->human_start = ReadPose(r, human, "start.human");
+  scene->uav_start = ReadPose(r, uav, "start.uav");
+  scene->lines.human_start = human.line;
+  scene->lines.uav_start = uav.line;
+  if (const Field f = Reader::Get(root, "guidance")) ReadGuidance(r, f, &scene->guidance);
+  if (const Field f = Reader::Get(root, "human")) ReadHuman(r, f, &scene->human);
+  if (const Field f = Reader::Get(root, "sim")) ReadSim(r, f, &scene->sim);
+}
+
+// Points of the ellipse's interior on a polar grid in its own frame: the
+// centre, then kOverlapRadii rings (the last on the boundary) of
+// kOverlapAngles points.
+std::vector<Eigen::Vector2d> SampleInterior(const guidance::Ellipse& e) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(e.shape);
+  const Eigen::Matrix2d to_world =
+      eig.eigenvectors() * eig.eigenvalues().cwiseSqrt().cwiseInverse().asDiagonal();
+  std::vector<Eigen::Vector2d> points;
+  points.reserve(kOverlapRadii * kOverlapAngles + 1);
+  points.push_back(e.center);
+  for (int i = 1; i <= kOverlapRadii; ++i) {
+    const double radius = static_cast<double>(i) / kOverlapRadii;
+    for (int j = 0; j < kOverlapAngles; ++j) {
+      const double t = 2.0 * M_PI * j / kOverlapAngles;
+      points.push_back(e.center +
+                       to_world * Eigen::Vector2d(radius * std::cos(t), radius * std::sin(t)));
+    }
+  }
+  return points;
+}
+
+double MaxSemiAxis(const guidance::Ellipse& e) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(e.shape, Eigen::EigenvaluesOnly);
+  return 1.0 / std::sqrt(eig.eigenvalues().minCoeff());
+}
+
+}  // namespace
+
+bool EllipsesOverlap(const guidance::Ellipse& a, const guidance::Ellipse& b) {
+  if (a.Contains(b.center) || b.Contains(a.center)) return true;
+  if ((a.center - b.center).norm() > MaxSemiAxis(a) + MaxSemiAxis(b)) return false;
+  for (const auto& p : SampleInterior(a)) {
+    if (b.Contains(p)) return true;
+  }
+  for (const auto& p : SampleInterior(b)) {
+    if (a.Contains(p)) return true;
+  }
+  return false;
+}
+
+bool IntersectionPoint(const guidance::Ellipse& a, const guidance::Ellipse& b,
+                       Eigen::Vector2d* point) {
+  const Eigen::Vector2d mid = 0.5 * (a.center + b.center);
+  std::vector<Eigen::Vector2d> samples = SampleInterior(a);
+  const std::vector<Eigen::Vector2d> more = SampleInterior(b);
+  samples.insert(samples.end(), more.begin(), more.end());
+  // First points well inside both, then any point strictly inside both.
+  for (const double limit : {kWaypointLevel, 1.0 - 1e-9}) {
+    double best = std::numeric_limits<double>::infinity();
+    for (const auto& p : samples) {
+      if (std::max(a.Level(p), b.Level(p)) > limit) continue;
+      const double d = (p - mid).squaredNorm();
+      if (d < best) best = d, *point = p;
+    }
+    if (std::isfinite(best)) return true;
+  }
+  return false;
+}
+
+bool BuildEllipseRoute(const std::vector<guidance::Ellipse>& ellipses, const Eigen::Vector2d& start,
+                       const Eigen::Vector2d& goal, guidance::Route* route) {
+  const int n = static_cast<int>(ellipses.size());
+  // Breadth-first from every ellipse that holds the start; the first ellipse
+  // reached that holds the goal ends the chain of fewest ellipses.
+  std::vector<int> parent(n, -2);  // -2: not reached, -1: a root
+  std::queue<int> queue;
+  for (int i = 0; i < n; ++i) {
+    if (ellipses[i].Contains(start)) parent[i] = -1, queue.push(i);
+  }
+  int last = -1;
+  while (!queue.empty() && last < 0) {
+    const int i = queue.front();
+    queue.pop();
+    if (ellipses[i].Contains(goal)) {
+      last = i;
+      break;
+    }
+    for (int j = 0; j < n; ++j) {
+      if (parent[j] == -2 && EllipsesOverlap(ellipses[i], ellipses[j])) {
+        parent[j] = i;
+        queue.push(j);
+      }
+    }
+  }
+  if (last < 0) return false;
+  std::vector<int> chain;
+  for (int i = last; i >= 0; i = parent[i]) chain.push_back(i);
+  std::reverse(chain.begin(), chain.end());
+
+  guidance::Route out;
+  for (size_t k = 0; k < chain.size(); ++k) {
+    out.ellipses.push_back(ellipses[chain[k]]);
+    Eigen::Vector2d waypoint = goal;
+    if (k + 1 < chain.size() &&
+        !IntersectionPoint(ellipses[chain[k]], ellipses[chain[k + 1]], &waypoint)) {
+      return false;  // overlapping only on the boundary
+    }
+    out.waypoints.push_back(waypoint);
+  }
+  *route = std::move(out);
+  return true;
+}
+
+TrialSetup MakeTrialSetup(const Scene& scene) {
+  const std::string file = scene.file.empty() ? std::string("scene") : scene.file;
+  const auto fail = [&](int line, const std::string& problem) -> SceneError {
+    return SceneError(file + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": " +
+                      problem);
+  };
+  std::vector<guidance::Ellipse> ellipses;
+  for (size_t i = 0; i < scene.world.ellipses.size(); ++i) {
+    const EllipseSpec& s = scene.world.ellipses[i];
+    try {
+      ellipses.push_back(MakeEllipse(s.center, s.axes.x(), s.axes.y(), s.angle_deg * M_PI / 180.0));
+    } catch (const std::invalid_argument& e) {
+      throw fail(s.line, "world.ellipses[" + std::to_string(i) + "]: " + e.what());
+    }
+  }
+  if (ellipses.empty()) throw fail(0, "the world has no free-space ellipse");
+  EllipseWorld world(ellipses);
+
+  const auto require_free = [&](const Eigen::Vector2d& p, const char* name, int line) {
+    if (!world.IsFree(p)) {
+      throw fail(line, std::string(name) + " " + Format(p) +
+                           " is outside the free space (in no world ellipse)");
+    }
+  };
+  require_free(scene.uav_start.position, "start.uav", scene.lines.uav_start);
+  require_free(scene.human_start.position, "start.human", scene.lines.human_start);
+  require_free(scene.goal, "goal", scene.lines.goal);
+  guidance::Route route;
+  if (!BuildEllipseRoute(ellipses, scene.uav_start.position, scene.goal, &route)) {
+    throw fail(scene.lines.goal, "goal " + Format(scene.goal) +
+                                     " cannot be reached from start.uav: no chain of "
+                                     "overlapping world ellipses joins them");
+  }
+
+  TrialConfig config;
+  config.nmpc = scene.guidance.nmpc;
+  config.lookahead_m = scene.guidance.lookahead_m;
+  config.context_sum =
+      scene.guidance.method == GuidanceMethod::kNoContext ? 0.0 : scene.guidance.context_sum;
+  config.human = scene.human.cone;
+  config.human_start = scene.human_start;
+  config.uav_start << scene.uav_start.position, scene.uav_start.yaw, 0.0, 0.0;
+  config.exit = scene.goal;
+  config.dt_s = scene.sim.dt_s;
+  config.max_time_s = scene.sim.max_time_s;
+  config.seed = scene.sim.seed;
+  try {
+    config.Validate();
+  } catch (const std::invalid_argument& e) {
+    throw fail(0, e.what());
+  }
+  return TrialSetup{std::move(world), std::move(route), config};
+}
+
+Scene ParseScene(const std::string& yaml, const fs::path& file) {
+  Scene scene;
+  scene.file = file.string();
+  const fs::path dir = file.parent_path();
+  std::error_code ec;
+  scene.base_dir = fs::absolute(dir.empty() ? fs::path(".") : dir, ec).lexically_normal();
+  if (ec) scene.base_dir = dir;
+  const Reader reader(scene.file);
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml);
+  } catch (const YAML::Exception& e) {
+    reader.Fail(e.mark.is_null() ? 0 : e.mark.line + 1, e.msg);
+  }
+  try {
+    ReadScene(reader, root, &scene);
+  } catch (const YAML::Exception& e) {  // not expected: the reader checks before converting
+    reader.Fail(e.mark.is_null() ? 0 : e.mark.line + 1, e.msg);
+  }
+  MakeTrialSetup(scene);  // the world-dependent checks
+  return scene;
+}
+
+Scene LoadScene(const fs::path& file) {
+  std::error_code ec;
+  if (fs::is_directory(file, ec)) throw SceneError(file.string() + ": cannot open (a directory)");
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw SceneError(file.string() + ": cannot open (" + std::strerror(errno) + ")");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw SceneError(file.string() + ": cannot read (" + std::strerror(errno) + ")");
+  return ParseScene(text.str(), file);
+}
+
+}  // namespace evacsim::engine

@@ -1,0 +1,154 @@
+// A scene file (YAML, DESIGN.md "Formats"): the world, the start poses, the
+// exit and every parameter of the guide, the human and the simulation.
+//
+//   world:    {ellipses: [{center: [x, y], axes: [a, b], angle_deg: 0}, ...]}
+//   goal:     [x, y]
+//   start:    {human: [x, y, yaw], uav: [x, y, yaw]}      (yaw in radians)
+//   guidance: {method: context|no-context, viewpoint_distance, control_weight,
+//              lookahead, beta, c, gamma, steps, horizon, v_max, omega_max,
+//              a_max, alpha_max, context_sum}
+//   human:    {model: cone, fov_deg, range, speed, stop_distance, scan_rate}
+//   sim:      {dt, max_time, seed}
+//
+// Only world, goal and start are required; every parameter defaults to
+// guidance::NmpcParams, ConeHumanParams and TrialConfig. An unknown key, a
+// wrong type, a value out of range, a start or goal outside the free space and
+// an unreachable goal are errors: LoadScene throws SceneError with a one-line
+// "FILE:LINE: problem" message.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "engine/cone_human.h"
+#include "engine/ellipse_world.h"
+#include "engine/trial.h"
+#include "guidance/ellipse.h"
+#include "guidance/nmpc_params.h"
+#include "guidance/route_follower.h"
+
+namespace evacsim::engine {
+
+class SceneError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// One free-space ellipse as written in the scene.
+struct EllipseSpec {
+  Eigen::Vector2d center = Eigen::Vector2d::Zero();
+  Eigen::Vector2d axes = Eigen::Vector2d::Ones();  // semi-axes (m) before the turn
+  double angle_deg = 0.0;
+  int line = 0;  // 1-based line in the scene file, 0 if not from a file
+};
+
+// The world's source. Grid maps (`map:`, ROS map_server) and meshes (`mesh:`)
+// come with later issues as further kinds, each with its own spec member.
+enum class WorldKind { kEllipses };
+
+struct SceneWorld {
+  WorldKind kind = WorldKind::kEllipses;
+  std::vector<EllipseSpec> ellipses;  // kEllipses: free space is their union
+};
+
+enum class GuidanceMethod {
+  kContext,    // C_context on: the sum of P_context of nearby turning points
+  kNoContext,  // C_context off (context_sum forced to 0)
+};
+const char* ToString(GuidanceMethod method);
+// Accepts "context" and "no-context". Returns false on anything else.
+bool ParseGuidanceMethod(const std::string& text, GuidanceMethod* method);
+
+enum class HumanModel { kCone };
+const char* ToString(HumanModel model);
+
+struct SceneGuidance {
+  GuidanceMethod method = GuidanceMethod::kContext;
+  guidance::NmpcParams nmpc;
+  double lookahead_m = TrialConfig{}.lookahead_m;
+  double context_sum = TrialConfig{}.context_sum;
+};
+
+struct SceneHuman {
+  HumanModel model = HumanModel::kCone;
+  ConeHumanParams cone;
+};
+
+struct SceneSim {
+  double dt_s = TrialConfig{}.dt_s;
+  double max_time_s = TrialConfig{}.max_time_s;
+  std::uint64_t seed = TrialConfig{}.seed;
+};
+
+// 1-based lines of the scene's entries, for messages (0: not from a file).
+struct SceneLines {
+  int goal = 0;
+  int human_start = 0;
+  int uav_start = 0;
+};
+
+struct Scene {
+  std::string file;                // as given to LoadScene; names the scene in messages
+  std::filesystem::path base_dir;  // relative paths in the scene resolve against it
+  SceneWorld world;
+  Eigen::Vector2d goal = Eigen::Vector2d::Zero();  // the exit
+  Pose2 human_start;
+  Pose2 uav_start;  // the UAV starts at rest
+  SceneGuidance guidance;
+  SceneHuman human;
+  SceneSim sim;
+  SceneLines lines;
+
+  // `path` resolved against base_dir (absolute paths are kept).
+  std::filesystem::path Resolve(const std::filesystem::path& path) const;
+};
+
+// Reads, parses and validates a scene, including MakeTrialSetup's checks.
+// Throws SceneError.
+Scene LoadScene(const std::filesystem::path& file);
+// The same from YAML text; `file` names it in messages and sets base_dir.
+Scene ParseScene(const std::string& yaml, const std::filesystem::path& file);
+
+// What RunTrial takes.
+struct TrialSetup {
+  EllipseWorld world;
+  guidance::Route route;
+  TrialConfig config;
+};
+
+// Builds the world, the route (BuildEllipseRoute from the UAV start to the
+// goal) and the trial configuration. Throws SceneError naming the scene file
+// when a start or the goal is outside the free space, the goal cannot be
+// reached, or a parameter is invalid.
+TrialSetup MakeTrialSetup(const Scene& scene);
+
+// True when the two ellipses share a point, up to the sampling: an
+// approximation that tests a polar grid of points of each ellipse's interior
+// (kOverlapRadii x kOverlapAngles) against the other ellipse, so overlaps
+// thinner than the grid spacing (about 1/40 of a semi-axis) may be missed.
+// The exact Gilitschenski-Hanebeck test comes with the offline map.
+bool EllipsesOverlap(const guidance::Ellipse& a, const guidance::Ellipse& b);
+// A point inside both ellipses: of the sampled points in the intersection, the
+// closest to the midpoint of the two centres, preferring points well inside
+// both (level <= kWaypointLevel). False when no sample lies in both.
+bool IntersectionPoint(const guidance::Ellipse& a, const guidance::Ellipse& b,
+                       Eigen::Vector2d* point);
+
+constexpr int kOverlapRadii = 40;
+constexpr int kOverlapAngles = 120;
+constexpr double kWaypointLevel = 0.64;  // (0.8)^2: 80% of the way to the boundary
+
+// The route through a union of ellipses from `start` to `goal`: the chain of
+// fewest ellipses from one holding the start to one holding the goal, by
+// breadth-first search over overlapping pairs (EllipsesOverlap). Each waypoint
+// is the IntersectionPoint of its ellipse and the next; the last is the goal.
+// With start and goal in one ellipse the route is that ellipse alone. Returns
+// false when the start or the goal is in no ellipse or no chain joins them.
+bool BuildEllipseRoute(const std::vector<guidance::Ellipse>& ellipses, const Eigen::Vector2d& start,
+                       const Eigen::Vector2d& goal, guidance::Route* route);
+
+}  // namespace evacsim::engine

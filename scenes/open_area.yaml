@@ -1,0 +1,62 @@
+# open_area: the default scene of `evacsim run`.
+#
+# An open hall of about 40 x 24 m (x to the east, y to the north, metres).
+# The person and the guiding UAV start together at the west side; the exit is
+# 29 m away on the north-east side. Copy this file to make your own scene:
+# every key is shown below, and all but world, goal and start are optional
+# (the values here are the defaults). An unknown or misspelt key is an error
+# that names the key and its line. Run it with
+#   evacsim run scenes/open_area.yaml --out out
+
+# The free space, as a union of ellipses: center [x, y], semi-axes [a, b]
+# along the ellipse's own frame, turned by angle_deg (counter-clockwise,
+# degrees). Neighbouring ellipses must overlap: the route from the UAV start
+# to the goal is the chain of fewest overlapping ellipses, with one waypoint
+# inside each pair. Grid maps (map:) and meshes (mesh:) come later.
+world:
+  ellipses:
+    - {center: [9.0, 12.0], axes: [10.0, 11.5], angle_deg: 0}   # west part
+    - {center: [20.0, 12.0], axes: [10.0, 11.5], angle_deg: 0}  # middle
+    - {center: [31.0, 12.0], axes: [10.0, 11.5], angle_deg: 0}  # east part
+
+# The exit [x, y]. The person is out when within 1 m of it.
+goal: [33.0, 16.0]
+
+# Start poses [x, y, yaw], yaw in radians (0 faces east, pi/2 north).
+# The UAV starts at rest, here 1.5 m ahead of the person and in their view.
+start:
+  human: [5.0, 8.0, 0.0]
+  uav: [6.5, 8.0, 0.0]
+
+# The guide: a viewpoint-constrained NMPC (DESIGN.md, "The method").
+guidance:
+  method: context          # context | no-context (no-context sets context_sum to 0)
+  viewpoint_distance: 2.0  # r: the viewpoint is this far ahead of the person (m)
+  control_weight: 0.1      # g: weight of |u|^2
+  lookahead: 3.0           # the sequential goal is held at most this far ahead (m)
+  beta: 4.0                # sigmoid steepness
+  c: 4.0                   # sigmoid offset
+  gamma: 0.95              # T_k = 1 - gamma^k
+  steps: 40                # N: steps in the horizon
+  horizon: 5.0             # horizon length (s)
+  v_max: 2.0               # UAV speed limit (m/s)
+  omega_max: 1.5           # turn-rate limit (rad/s)
+  a_max: 1.5               # acceleration limit (m/s^2)
+  alpha_max: 3.0           # turn-acceleration limit (rad/s^2)
+  context_sum: 0.0         # sum of P_context of turning points in range (none in a hall)
+
+# The simulated person: a cone of view with line of sight. Seeing the UAV more
+# than stop_distance away, they walk toward it; otherwise they turn to scan.
+human:
+  model: cone
+  fov_deg: 90.0      # field of view (degrees)
+  range: 7.5         # viewing distance (m)
+  speed: 1.0         # walking speed (m/s)
+  stop_distance: 1.0 # they stop this close to the UAV (m)
+  scan_rate: 0.8     # turn rate while scanning (rad/s)
+
+# The simulation: control period, time cap and random seed.
+sim:
+  dt: 0.1          # s
+  max_time: 300.0  # s; a run that has not reached the exit by then fails
+  seed: 0
