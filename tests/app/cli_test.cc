@@ -1,0 +1,221 @@
+// Smoke tests of the evacsim command line: the real binary, run in a shell.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <stdlib.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+using ::testing::StartsWith;
+
+class TempDir {
+ public:
+  TempDir() {
+    std::string pattern = (fs::temp_directory_path() / "evacsim_cli_XXXXXX").string();
+    if (::mkdtemp(pattern.data()) == nullptr) ADD_FAILURE() << "mkdtemp failed";
+    path_ = pattern;
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  fs::path operator/(const std::string& name) const { return path_ / name; }
+  const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+};
+
+std::string ReadText(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+std::vector<std::string> Lines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+std::string Quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+struct Output {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+// Runs `evacsim ARGS` in the source folder (where scenes/ is).
+Output Evacsim(const std::string& args) {
+  const TempDir capture;
+  const std::string command = "cd " + Quote(EVACSIM_SOURCE_DIR) + " && " + Quote(EVACSIM_BINARY) +
+                              " " + args + " >" + Quote((capture / "out").string()) + " 2>" +
+                              Quote((capture / "err").string());
+  const int status = std::system(command.c_str());
+  Output o;
+  o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  o.out = ReadText(capture / "out");
+  o.err = ReadText(capture / "err");
+  return o;
+}
+
+TEST(Cli, HelpPrintsUsageAndExitsZero) {
+  const Output o = Evacsim("--help");
+  EXPECT_EQ(o.exit_code, 0) << o.err;
+  EXPECT_THAT(o.out, HasSubstr("Usage:"));
+  EXPECT_THAT(o.out, HasSubstr("run"));
+  EXPECT_THAT(o.out, HasSubstr("bench"));
+}
+
+TEST(Cli, RunHelpShowsTheDefaults) {
+  const Output o = Evacsim("run --help");
+  EXPECT_EQ(o.exit_code, 0) << o.err;
+  EXPECT_THAT(o.out, HasSubstr("Usage:"));
+  EXPECT_THAT(o.out, HasSubstr("=scenes/open_area.yaml"));
+  EXPECT_THAT(o.out, HasSubstr("--out TEXT=out"));
+  EXPECT_THAT(o.out, HasSubstr("--seed"));
+  EXPECT_THAT(o.out, HasSubstr("--method"));
+}
+
+// A failure is one line on stderr, starting "evacsim: ".
+void ExpectOneLineError(const Output& o) {
+  EXPECT_NE(o.exit_code, 0);
+  const std::vector<std::string> lines = Lines(o.err);
+  ASSERT_EQ(lines.size(), 1u) << o.err;
+  EXPECT_THAT(lines[0], StartsWith("evacsim: "));
+}
+
+TEST(Cli, UnknownFlagFailsWithOneLine) {
+  const Output o = Evacsim("run --speeed 3");
+  ExpectOneLineError(o);
+  EXPECT_THAT(o.err, HasSubstr("--speeed"));
+}
+
+TEST(Cli, UnknownSubcommandFailsWithOneLine) {
+  ExpectOneLineError(Evacsim("fly"));
+  ExpectOneLineError(Evacsim(""));
+}
+
+TEST(Cli, BadMethodFailsWithOneLine) {
+  const Output o = Evacsim("run --method greedy");
+  ExpectOneLineError(o);
+  EXPECT_THAT(o.err, HasSubstr("greedy"));
+}
+
+TEST(Cli, RunOnTheDefaultSceneWritesTrajectoryAndSummary) {
+  const TempDir dir;
+  const fs::path out = dir / "run1";
+  const Output o = Evacsim("run --out " + Quote(out.string()));
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  EXPECT_THAT(o.err, HasSubstr("evacsim run: scene scenes/open_area.yaml seed 0"));
+
+  const std::vector<std::string> csv = Lines(ReadText(out / "trajectory.csv"));
+  ASSERT_GT(csv.size(), 100u);
+  EXPECT_EQ(csv[0],
+            "t,human_x,human_y,human_yaw,uav_x,uav_y,uav_theta,uav_v,uav_omega,visible,goal_index,"
+            "solve_status,solve_ms,iterations");
+
+  const nlohmann::json summary = nlohmann::json::parse(ReadText(out / "summary.json"));
+  EXPECT_EQ(summary.at("scene"), "scenes/open_area.yaml");
+  EXPECT_EQ(summary.at("method"), "context");
+  EXPECT_EQ(summary.at("seed"), 0);
+  EXPECT_EQ(summary.at("reached"), true);
+  EXPECT_GT(summary.at("attention_rate").get<double>(), 0.8);
+  EXPECT_EQ(summary.at("collisions"), 0);
+  EXPECT_EQ(summary.at("steps").get<size_t>(), csv.size() - 1);
+  for (const char* key :
+       {"tmt_s", "mpc_median_ms", "mpc_p95_ms", "solves", "fallbacks", "brakes"}) {
+    EXPECT_TRUE(summary.contains(key)) << key;
+  }
+  // The last line of stdout is the same summary, on one line.
+  const std::vector<std::string> lines = Lines(o.out);
+  ASSERT_FALSE(lines.empty());
+  EXPECT_EQ(nlohmann::json::parse(lines.back()), summary);
+  // Nothing but the two files (no temporaries) is left.
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(out)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(names, (std::vector<std::string>{"summary.json", "trajectory.csv"}));
+}
+
+// A short scene in a temp folder, for the flags and the failures.
+std::string WriteShortScene(const TempDir& dir, const std::string& extra = "") {
+  const fs::path path = dir / "short.yaml";
+  std::ofstream(path) << "world: {ellipses: [{center: [0, 0], axes: [6, 3]}]}\n"
+                         "goal: [3, 0]\n"
+                         "start: {human: [-2, 0, 0], uav: [-0.5, 0, 0]}\n"
+                         "sim: {max_time: 30, seed: 3}\n"
+                      << extra;
+  return path.string();
+}
+
+TEST(Cli, SeedAndMethodFlagsOverrideTheScene) {
+  const TempDir dir;
+  const std::string scene = WriteShortScene(dir);
+  const fs::path out = dir / "o";
+  const Output o = Evacsim("run " + Quote(scene) + " --seed 42 --method no-context --out " +
+                           Quote(out.string()));
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  EXPECT_THAT(o.err, HasSubstr("seed 42"));
+  const nlohmann::json summary = nlohmann::json::parse(ReadText(out / "summary.json"));
+  EXPECT_EQ(summary.at("seed"), 42);
+  EXPECT_EQ(summary.at("method"), "no-context");
+  EXPECT_EQ(summary.at("scene"), scene);
+  // Without the flags the scene's own values hold.
+  const Output o2 = Evacsim("run " + Quote(scene) + " --out " + Quote(out.string()));
+  ASSERT_EQ(o2.exit_code, 0) << o2.err;
+  const nlohmann::json summary2 = nlohmann::json::parse(ReadText(out / "summary.json"));
+  EXPECT_EQ(summary2.at("seed"), 3);
+  EXPECT_EQ(summary2.at("method"), "context");
+}
+
+TEST(Cli, SceneWithAnUnknownKeyFailsAndWritesNothing) {
+  const TempDir dir;
+  const std::string scene = WriteShortScene(dir, "human: {speeed: 2}\n");
+  const fs::path out = dir / "o";
+  const Output o = Evacsim("run " + Quote(scene) + " --out " + Quote(out.string()));
+  ExpectOneLineError(o);
+  EXPECT_THAT(o.err, HasSubstr(scene + ":5: unknown key 'speeed' in 'human'"));
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_TRUE(o.out.empty()) << o.out;
+}
+
+TEST(Cli, MissingSceneFailsNamingIt) {
+  const TempDir dir;
+  const std::string scene = (dir / "nowhere.yaml").string();
+  const Output o = Evacsim("run " + Quote(scene) + " --out " + Quote((dir / "o").string()));
+  ExpectOneLineError(o);
+  EXPECT_THAT(o.err, HasSubstr(scene + ": cannot open"));
+  EXPECT_FALSE(fs::exists(dir / "o"));
+}
+
+TEST(Cli, UnwritableOutputFolderFailsBeforeTheRun) {
+  const TempDir dir;
+  const std::string scene = WriteShortScene(dir);
+  std::ofstream(dir / "somefile") << "x";
+  const std::string out = (dir / "somefile/out").string();
+  const Output o = Evacsim("run " + Quote(scene) + " --out " + Quote(out));
+  ExpectOneLineError(o);
+  EXPECT_THAT(o.err, HasSubstr("'" + out + "'"));
+  EXPECT_TRUE(o.out.empty()) << o.out;  // no run, no summary
+}
+
+}  // namespace
