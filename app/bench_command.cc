@@ -138,6 +138,7 @@ void RunMpcBench(std::uint64_t seed, const guidance::IpoptSettings& settings, bo
       {"failures", failures},
       {"statuses", statuses},
       {"fallbacks", trial.guide.fallbacks},
+      {"cold_retries", trial.guide.cold_retries},
       {"ellipse_switches", switches},
       {"reached", trial.reached},
       {"tmt_s", trial.tmt_s},
@@ -168,7 +169,11 @@ void AddBenchCommand(CLI::App& app) {
       ->capture_default_str();
   mpc->add_option("--bound-push", settings.warm_bound_push, "Ipopt warm_start_*_push")
       ->capture_default_str();
-  mpc->add_option("--max-iter", settings.max_iter, "Ipopt max_iter")->capture_default_str();
+  mpc->add_option("--max-iter", settings.max_iter, "Ipopt max_iter, cold")->capture_default_str();
+  mpc->add_option("--warm-max-iter", settings.warm_max_iter, "Ipopt max_iter, warm")
+      ->capture_default_str();
+  mpc->add_option("--acceptable-iter", settings.acceptable_iter, "Ipopt acceptable_iter")
+      ->capture_default_str();
   mpc->add_flag("!--no-cold", cold, "Skip the cold-start replay");
   mpc->callback([] { RunMpcBench(seed, settings, cold); });
 }

@@ -48,6 +48,19 @@ const GuideCommand& Guide::Step(const NmpcInput& input, double since_last_s) {
     problem_.SetInput(input, problem_.ChooseSwitchStep(input.next, start_.z.data()));
     solver_->Solve(problem_, start_, &results_[slot]);
     ++stats_.solves;
+    if (!IsUsable(results_[slot].status) && start_.has_duals) {
+      // A warm start from a plan made under another ellipse assignment or
+      // another viewpoint can lead the solver into restoration and a false
+      // verdict of infeasibility; one cold retry recovers nearly all of them.
+      const double warm_ms = results_[slot].solve_ms;
+      const int warm_iterations = results_[slot].iterations;
+      ColdStart(problem_, input.initial, &start_);
+      problem_.SetInput(input, problem_.ChooseSwitchStep(input.next, start_.z.data()));
+      solver_->Solve(problem_, start_, &results_[slot]);
+      results_[slot].solve_ms += warm_ms;
+      results_[slot].iterations += warm_iterations;
+      ++stats_.cold_retries;
+    }
     last_ = slot;
     command_.status = results_[slot].status;
   }

@@ -154,7 +154,6 @@ class IpoptSolver : public NmpcSolver {
     o->SetNumericValue("acceptable_tol", settings.acceptable_tol);
     o->SetIntegerValue("acceptable_iter", settings.acceptable_iter);
     o->SetNumericValue("constr_viol_tol", settings.constr_viol_tol);
-    o->SetIntegerValue("max_iter", settings.max_iter);
     o->SetIntegerValue("print_level", settings.print_level);
     o->SetStringValue("sb", "yes");  // no banner on stdout
     if (!settings.output_file.empty()) {
@@ -186,6 +185,7 @@ class IpoptSolver : public NmpcSolver {
     Ipopt::SmartPtr<Ipopt::OptionsList> o = app_->Options();
     if (start.has_duals) {
       o->SetStringValue("warm_start_init_point", "yes");
+      o->SetIntegerValue("max_iter", settings_.warm_max_iter);
       o->SetNumericValue("mu_init", settings_.warm_mu_init);
       o->SetNumericValue("warm_start_bound_push", settings_.warm_bound_push);
       o->SetNumericValue("warm_start_bound_frac", settings_.warm_bound_push);
@@ -194,6 +194,7 @@ class IpoptSolver : public NmpcSolver {
       o->SetNumericValue("warm_start_mult_bound_push", settings_.warm_bound_push);
     } else {
       o->SetStringValue("warm_start_init_point", "no");
+      o->SetIntegerValue("max_iter", settings_.max_iter);
       o->SetNumericValue("mu_init", 0.1);
     }
     tnlp_->Bind(&problem, &start, result,

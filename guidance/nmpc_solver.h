@@ -23,13 +23,14 @@ class NmpcSolver {
 // Settings of the Ipopt backend. The defaults are the measured best for
 // receding-horizon use (see README, "NMPC benchmark").
 struct IpoptSettings {
-  double tol = 1e-6;             // overall NLP error
+  double tol = 1e-5;             // overall NLP error
   double acceptable_tol = 1e-4;  // accepted after acceptable_iter iterations
   int acceptable_iter = 5;
   double constr_viol_tol = 1e-6;  // metres / level units: far below any margin
-  int max_iter = 150;
+  int max_iter = 150;             // a cold start
+  int warm_max_iter = 60;         // a warm start that needs more is retried cold
   double max_wall_s = 0.5;         // a solve that takes longer is a failure (wall clock)
-  double warm_mu_init = 1e-3;      // barrier parameter of a warm start
+  double warm_mu_init = 1e-4;      // barrier parameter of a warm start
   double warm_bound_push = 1e-5;   // how far a warm start is pushed off bounds
   int print_level = 0;
   std::string output_file;         // Ipopt's own log, at file_print_level 5
