@@ -174,8 +174,19 @@ void AddBenchCommand(CLI::App& app) {
       ->capture_default_str();
   mpc->add_option("--acceptable-iter", settings.acceptable_iter, "Ipopt acceptable_iter")
       ->capture_default_str();
+  static std::vector<std::string> ipopt_options;
+  mpc->add_option("--ipopt-option", ipopt_options, "Further Ipopt option NAME=VALUE (repeatable)");
   mpc->add_flag("!--no-cold", cold, "Skip the cold-start replay");
-  mpc->callback([] { RunMpcBench(seed, settings, cold); });
+  mpc->callback([] {
+    for (const std::string& kv : ipopt_options) {
+      const size_t eq = kv.find('=');
+      if (eq == std::string::npos || eq == 0) {
+        throw std::invalid_argument("--ipopt-option needs NAME=VALUE (got '" + kv + "')");
+      }
+      settings.options.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
+    }
+    RunMpcBench(seed, settings, cold);
+  });
 }
 
 }  // namespace evacsim::app

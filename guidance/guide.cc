@@ -42,6 +42,13 @@ const GuideCommand& Guide::Step(const NmpcInput& input, double since_last_s) {
   } else {
     if (has_plan_ && warm_start_) {
       ShiftIterate(problem_, results_[plan_].iterate, plan_age_s_, input.initial, &start_);
+      // Multipliers belong to one ellipse assignment and one viewpoint rule;
+      // after a change of either, the shifted ones mislead more than help.
+      const NmpcInput& last = problem_.input();
+      if (last.human_lost != input.human_lost || last.current.center != input.current.center ||
+          last.next.center != input.next.center) {
+        start_.has_duals = false;
+      }
     } else {
       ColdStart(problem_, input.initial, &start_);
     }

@@ -6,6 +6,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
+#include <stdexcept>
+#include <string>
 #include <exception>
 
 #include "guidance/nmpc_solver.h"
@@ -141,6 +144,24 @@ SolveStatus FromIpopt(Ipopt::ApplicationReturnStatus s) {
   }
 }
 
+void SetOption(Ipopt::OptionsList& o, const std::string& name, const std::string& value) {
+  if (name == "linear_solver" && value != "mumps") {
+    throw std::invalid_argument("Ipopt option linear_solver=" + value +
+                                " is not available: Debian's Ipopt has only mumps");
+  }
+  char* end = nullptr;
+  const long as_int = std::strtol(value.c_str(), &end, 10);
+  bool ok;
+  if (!value.empty() && *end == '\0') {
+    ok = o.SetIntegerValue(name, static_cast<Index>(as_int));
+  } else {
+    const double as_number = std::strtod(value.c_str(), &end);
+    ok = !value.empty() && *end == '\0' ? o.SetNumericValue(name, as_number)
+                                         : o.SetStringValue(name, value);
+  }
+  if (!ok) throw std::invalid_argument("Ipopt option " + name + "=" + value + " was refused");
+}
+
 class IpoptSolver : public NmpcSolver {
  public:
   explicit IpoptSolver(const IpoptSettings& settings)
@@ -150,6 +171,8 @@ class IpoptSolver : public NmpcSolver {
     // load a library that is not there.
     o->SetStringValue("linear_solver", "mumps");
     o->SetStringValue("hessian_approximation", "exact");
+    o->SetIntegerValue("mumps_pivot_order", settings.mumps_pivot_order);
+    o->SetIntegerValue("mumps_mem_percent", settings.mumps_mem_percent);
     o->SetNumericValue("tol", settings.tol);
     o->SetNumericValue("acceptable_tol", settings.acceptable_tol);
     o->SetIntegerValue("acceptable_iter", settings.acceptable_iter);
@@ -165,6 +188,7 @@ class IpoptSolver : public NmpcSolver {
       o->SetNumericValue("derivative_test_tol", 1e-5);
       o->SetStringValue("derivative_test_print_all", "no");
     }
+    for (const auto& [name, value] : settings.options) SetOption(*o, name, value);
     initialized_ = app_->Initialize() == Ipopt::Solve_Succeeded;
   }
 

@@ -255,7 +255,7 @@ void NmpcProblem::Constraints(const double* z, double* g) const {
   for (int k = 0; k < steps(); ++k) {
     const Midpoint m = MakeMidpoint(KnotAt(z, k), KnotAt(z, k + 1), h_);
     Eigen::Map<State>{g + kNx * (k + 1)} = Defect(m, h_);
-    g[MidpointEllipseRow(k)] = EllipseLevel(ActiveEllipse(k + 1), m.zc.head<2>());
+    g[MidpointEllipseRow(k)] = EllipseLevel(ActiveEllipse(k), m.zc.head<2>());
     g[KnotEllipseRow(k + 1)] = EllipseLevel(ActiveEllipse(k + 1), m.z1.head<2>());
   }
 }
@@ -303,10 +303,10 @@ void NmpcProblem::JacobianValues(const double* z, double* values) const {
     const LocalJac d = DefectJacobian(m, h_);
     double* out = values + jac_defect_begin_ + k * defect_stride;
     for (const Entry& e : jac_defect_) out[e.global] = d(e.local_row, e.local_col);
-    const Ellipse& ell = ActiveEllipse(k + 1);
-    const LocalRow r = MidpointEllipseJacobian(m, ell);
+    const LocalRow r = MidpointEllipseJacobian(m, ActiveEllipse(k));
     out = values + jac_midpoint_begin_ + k * midpoint_stride;
     for (const Entry& e : jac_midpoint_) out[e.global] = r(e.local_col);
+    const Ellipse& ell = ActiveEllipse(k + 1);
     const Eigen::Vector2d grad = 2.0 * ell.shape * (m.z1.head<2>() - ell.center);
     values[jac_knot_begin_ + 2 * k] = grad.x();
     values[jac_knot_begin_ + 2 * k + 1] = grad.y();
@@ -374,7 +374,7 @@ void NmpcProblem::HessianValues(const double* z, double obj_factor, const double
     const Midpoint m = MakeMidpoint(KnotAt(z, k), KnotAt(z, k + 1), h_);
     const LocalHess hl =
         DefectHessian(m, Eigen::Map<const State>(lambda + kNx * (k + 1)), h_) +
-        lambda[MidpointEllipseRow(k)] * MidpointEllipseHessian(m, ActiveEllipse(k + 1), h_);
+        lambda[MidpointEllipseRow(k)] * MidpointEllipseHessian(m, ActiveEllipse(k), h_);
     const Entry* e = hess_interval_.data() + k * hess_interval_stride_;
     for (int i = 0; i < hess_interval_stride_; ++i) {
       values[e[i].global] += hl(e[i].local_row, e[i].local_col);

@@ -10,10 +10,15 @@
 // The cost sums C_human + C_goal + C_context over knots 1..N and g |u_k|^2
 // over every knot (Eq. 7a).
 //
-// Ellipse rule: knot k (and the midpoint of the interval ending at k) is held
-// in the current ellipse for k < s and in the next ellipse for k >= s. The
-// switch step s is the first knot of the warm start that lies inside the next
-// ellipse, or N + 1 if none does (ChooseSwitchStep).
+// Ellipse rule: knot k is held in the current ellipse for k < s and in the
+// next ellipse for k >= s; the midpoint of interval k (from knot k to k + 1)
+// goes with its start knot k, and knot 0, the agent, with the current one.
+// The switch step s (>= 1) is the first knot of the warm start that lies
+// inside the next ellipse, or N + 1 if none does (ChooseSwitchStep).
+// Tying the midpoint to the start knot keeps the assignment consistent as the
+// horizon recedes: when s drops to 1, the stretch just ahead of the agent
+// stays in the ellipse that holds the agent, instead of having to be inside
+// the next ellipse a few centimetres away.
 #pragma once
 
 #include <Eigen/Core>
@@ -68,7 +73,7 @@ class NmpcProblem {
   void SetInput(const NmpcInput& input, int switch_step);
   const NmpcInput& input() const { return input_; }
   int switch_step() const { return switch_step_; }
-  // The ellipse that holds knot k (1..N) and the midpoint before it.
+  // The ellipse that holds knot k (0..N) and the midpoint after it.
   const Ellipse& ActiveEllipse(int k) const {
     return k < switch_step_ ? input_.current : input_.next;
   }
