@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# evacsim set-up on Debian 12: installs the missing packages (only those),
+# configures and builds, then either runs the default scene or the tests.
+#   ./setup.sh run    build evacsim and run scenes/open_area.yaml into out/
+#   ./setup.sh test   build everything and pass the whole test suite
+set -euo pipefail
+
+mode="${1:-run}"
+case "$mode" in run|test) ;; *) echo "usage: $0 run|test" >&2; exit 2 ;; esac
+cd "$(dirname "${BASH_SOURCE[0]}")"
+
+packages=(
+  g++ make cmake pkg-config ccache
+  libeigen3-dev coinor-libipopt-dev
+  libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
+  libgtest-dev
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "setup: installing ${missing[*]}" >&2
+  sudo=()
+  if [[ $(id -u) -ne 0 ]]; then
+    command -v sudo >/dev/null || { echo "setup: need root or sudo to install ${missing[*]}" >&2; exit 1; }
+    sudo=(sudo)
+  fi
+  "${sudo[@]}" apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+jobs=$(nproc 2>/dev/null || echo 2)
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
+if [[ "$mode" == run ]]; then
+  cmake --build build --target evacsim -j "$jobs"
+  ./build/evacsim run scenes/open_area.yaml --out out
+else
+  cmake --build build -j "$jobs"
+  ctest --test-dir build --output-on-failure -j "$jobs"
+fi
