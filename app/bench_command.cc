@@ -155,7 +155,12 @@ void RunMpcBench(std::uint64_t seed, const guidance::IpoptSettings& settings, bo
 
 void AddBenchCommand(CLI::App& app) {
   CLI::App* bench = app.add_subcommand("bench", "Benchmarks; the last stdout line is JSON");
-  bench->require_subcommand(1);
+  bench->require_subcommand(0, 1);
+  bench->callback([bench] {
+    if (bench->get_subcommands().empty()) {
+      throw CLI::ValidationError("bench needs a benchmark: mpc");
+    }
+  });
   CLI::App* mpc = bench->add_subcommand(
       "mpc", "Receding-horizon NMPC solves along a bent corridor, warm and cold");
   static std::uint64_t seed = 1;

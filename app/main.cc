@@ -6,12 +6,18 @@
 
 int main(int argc, char** argv) {
   CLI::App app{"evacsim: robot-guided evacuation with a viewpoint-constrained NMPC"};
-  app.require_subcommand(1);
+  // Checked after parsing, so that an unknown word is named as such instead
+  // of being reported as a missing subcommand.
+  app.require_subcommand(0, 1);
   app.get_formatter()->column_width(40);
   evacsim::app::AddRunCommand(app);
   evacsim::app::AddBenchCommand(app);
   try {
     app.parse(argc, argv);
+    if (app.get_subcommands().empty()) {
+      std::fprintf(stderr, "evacsim: a subcommand is required: run, bench (see evacsim --help)\n");
+      return 2;
+    }
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
