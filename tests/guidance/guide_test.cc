@@ -1,0 +1,346 @@
+// The receding-horizon guide: fallback and braking when the solver fails,
+// invalid input, the switch-step rule in the loop, and a closed loop with a
+// following human along a long corridor.
+#include "guidance/guide.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <memory>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "guidance/route_follower.h"
+#include "guidance/stage_cost.h"
+#include "guidance/warm_start.h"
+
+namespace evacsim::guidance {
+namespace {
+
+// Solves must not fail for the time they take on a loaded machine: the tests
+// assert what is solved, not how fast (speed is in the benchmarks).
+std::unique_ptr<NmpcSolver> MakeTestSolver() {
+  IpoptSettings settings;
+  settings.max_wall_s = 60.0;
+  return MakeIpoptSolver(settings);
+}
+
+Ellipse Axis(const Eigen::Vector2d& center, double a, double b) {
+  Ellipse e;
+  e.center = center;
+  e.shape = Eigen::Vector2d(1.0 / (a * a), 1.0 / (b * b)).asDiagonal();
+  return e;
+}
+
+NmpcInput LeadInput() {
+  NmpcInput in;
+  in.initial << 2.0, 0.0, 0.0, 0.0, 0.0;
+  in.human = {0.0, 0.0};
+  in.human_yaw = 0.0;
+  in.goal = {5.0, 0.0};
+  in.current = Axis({10.0, 0.0}, 15.0, 3.0);
+  in.next = in.current;
+  return in;
+}
+
+// Delegates to Ipopt, but after `successes` usable solves reports `failure`
+// (keeping the delegate's otherwise plausible plan, which must not be flown).
+class FailingSolver : public NmpcSolver {
+ public:
+  FailingSolver(SolveStatus failure, int successes)
+      : failure_(failure), successes_(successes), inner_(MakeTestSolver()) {}
+  const char* name() const override { return "failing"; }
+  void Solve(const NmpcProblem& problem, const Iterate& start, SolveResult* result) override {
+    ++calls;
+    inner_->Solve(problem, start, result);
+    if (successes_ <= 0) {
+      result->status = failure_;
+    } else if (IsUsable(result->status)) {
+      --successes_;
+    }
+  }
+  int calls = 0;
+
+ private:
+  SolveStatus failure_;
+  int successes_;
+  std::unique_ptr<NmpcSolver> inner_;
+};
+
+TEST(GuideTest, ToStringOfEveryCommandSourceIsDistinct) {
+  std::set<std::string> names;
+  for (CommandSource s :
+       {CommandSource::kPlan, CommandSource::kFallbackPlan, CommandSource::kBrake}) {
+    const std::string name = ToString(s);
+    EXPECT_FALSE(name.empty());
+    EXPECT_TRUE(names.insert(name).second) << name;
+  }
+}
+
+TEST(GuideTest, ConstructorRejectsBadParametersAndNoSolver) {
+  NmpcParams bad;
+  bad.steps = 0;
+  EXPECT_THROW((Guide{bad, MakeTestSolver()}), std::invalid_argument);
+  EXPECT_THROW((Guide{NmpcParams{}, nullptr}), std::invalid_argument);
+}
+
+TEST(GuideTest, FreshPlanIsFlownAndItsFirstOrderHoldIsTheControl) {
+  Guide guide(NmpcParams{}, MakeTestSolver());
+  const GuideCommand& cmd = guide.Step(LeadInput(), 0.1);
+  ASSERT_EQ(cmd.status, SolveStatus::kSuccess) << ToString(cmd.status);
+  EXPECT_EQ(cmd.source, CommandSource::kPlan);
+  ASSERT_NE(guide.plan(), nullptr);
+  const SolveResult& plan = *guide.plan();
+  EXPECT_EQ(&plan, &guide.last_solve());
+  EXPECT_EQ(cmd.control, plan.first_control);
+  const double h = guide.problem().params().step_s();
+  // Half-way through interval 3.
+  const unicycle::Control want = 0.5 * (plan.controls.col(3) + plan.controls.col(4));
+  EXPECT_LT((guide.ControlAt(3.5 * h) - want).norm(), 1e-12);
+  // Past the horizon the last control is held.
+  EXPECT_LT((guide.ControlAt(100.0) - plan.controls.col(plan.controls.cols() - 1)).norm(), 1e-12);
+  EXPECT_EQ(guide.stats().steps, 1);
+  EXPECT_EQ(guide.stats().solves, 1);
+  EXPECT_EQ(guide.stats().fallbacks, 0);
+}
+
+TEST(GuideTest, FailedSolveFallsBackOnThePreviousPlanThenBrakes) {
+  auto owned = std::make_unique<FailingSolver>(SolveStatus::kInfeasible, 2);
+  FailingSolver* solver = owned.get();
+  Guide guide(NmpcParams{}, std::move(owned));
+  NmpcInput in = LeadInput();
+  const double dt = 0.1, h = guide.problem().params().step_s();
+  const double horizon = guide.problem().params().horizon_s;
+  // The agent flies each command for one period, as in the trial loop.
+  auto fly = [&] {
+    in.initial = unicycle::Rk4Step(in.initial, guide.ControlAt(0.0), guide.ControlAt(dt), dt);
+  };
+
+  ASSERT_EQ(guide.Step(in, dt).source, CommandSource::kPlan);
+  fly();
+  ASSERT_EQ(guide.Step(in, dt).source, CommandSource::kPlan);
+  ASSERT_NE(guide.plan(), nullptr);
+  const Eigen::MatrixXd controls = guide.plan()->controls;  // the plan to fall back on
+  fly();
+
+  int step = 2;
+  double age = 0.0;
+  // The plan is flown on, moved in time, while it has more than one step left.
+  while (age + dt < horizon - h) {
+    ++step;
+    age += dt;
+    const GuideCommand& cmd = guide.Step(in, dt);
+    ASSERT_EQ(cmd.status, SolveStatus::kInfeasible);
+    ASSERT_EQ(cmd.source, CommandSource::kFallbackPlan) << "step " << step << " age " << age;
+    ASSERT_NE(guide.plan(), nullptr);
+    EXPECT_EQ(guide.plan()->controls, controls) << "the failed solve replaced the plan";
+    const double pos = age / h;
+    const int j = static_cast<int>(pos);
+    const Eigen::Vector2d want =
+        (1.0 - (pos - j)) * controls.col(j) + (pos - j) * controls.col(j + 1);
+    EXPECT_LT((cmd.control - want).norm(), 1e-9) << "step " << step;
+    EXPECT_EQ(guide.stats().fallbacks, step - 2);
+    EXPECT_EQ(guide.stats().brakes, 0);
+    fly();
+  }
+  EXPECT_GT(step, 40);  // about 4.8 s of fallback at 0.1 s periods
+
+  // The plan has run out: brake, from the measured state.
+  in.initial[unicycle::kV] = 1.0;
+  in.initial[unicycle::kOmega] = 0.4;
+  const GuideCommand& brake = guide.Step(in, dt);
+  ++step;
+  EXPECT_EQ(brake.source, CommandSource::kBrake);
+  EXPECT_EQ(guide.plan(), nullptr);
+  const UnicycleBounds& b = guide.problem().params().bounds;
+  EXPECT_DOUBLE_EQ(brake.control[unicycle::kA], -b.a_max);  // -1 / 0.5 s, clamped
+  EXPECT_DOUBLE_EQ(brake.control[unicycle::kAlpha], -0.8);  // -0.4 / 0.5 s
+  EXPECT_EQ(guide.ControlAt(0.05), brake.control);
+  EXPECT_EQ(guide.stats().fallbacks, step - 2);
+  EXPECT_EQ(guide.stats().brakes, 1);
+  EXPECT_EQ(guide.stats().solves, step);
+  EXPECT_EQ(solver->calls, guide.stats().solves + guide.stats().cold_retries);
+  EXPECT_EQ(guide.stats().steps, step);
+
+  // Without a plan every further failure brakes.
+  EXPECT_EQ(guide.Step(in, dt).source, CommandSource::kBrake);
+  EXPECT_EQ(guide.stats().brakes, 2);
+
+  guide.Reset();
+  EXPECT_EQ(guide.stats().steps, 0);
+  EXPECT_EQ(guide.stats().fallbacks, 0);
+  EXPECT_EQ(guide.plan(), nullptr);
+}
+
+TEST(GuideTest, FailureWithoutAnyPlanBrakes) {
+  Guide guide(NmpcParams{}, std::make_unique<FailingSolver>(SolveStatus::kNumericalFailure, 0));
+  NmpcInput in = LeadInput();
+  in.initial[unicycle::kV] = 0.3;
+  in.initial[unicycle::kOmega] = -0.5;
+  const GuideCommand& cmd = guide.Step(in, 0.1);
+  EXPECT_EQ(cmd.status, SolveStatus::kNumericalFailure);
+  EXPECT_EQ(cmd.source, CommandSource::kBrake);
+  EXPECT_EQ(guide.plan(), nullptr);
+  EXPECT_DOUBLE_EQ(cmd.control[unicycle::kA], -0.6);
+  EXPECT_DOUBLE_EQ(cmd.control[unicycle::kAlpha], 1.0);
+  EXPECT_EQ(guide.stats().fallbacks, 1);
+  EXPECT_EQ(guide.stats().brakes, 1);
+  EXPECT_EQ(guide.stats().solves, 1);
+}
+
+TEST(GuideTest, InvalidInputIsReportedNotSolvedAndDoesNotThrow) {
+  auto owned = std::make_unique<FailingSolver>(SolveStatus::kInfeasible, 1);
+  FailingSolver* solver = owned.get();
+  Guide guide(NmpcParams{}, std::move(owned));
+  NmpcInput bad = LeadInput();
+  bad.initial[unicycle::kX] = std::numeric_limits<double>::quiet_NaN();
+  GuideCommand cmd;
+  EXPECT_NO_THROW(cmd = guide.Step(bad, 0.1));
+  EXPECT_EQ(cmd.status, SolveStatus::kInvalidInput);
+  EXPECT_EQ(cmd.source, CommandSource::kBrake);
+  EXPECT_TRUE(cmd.control.allFinite());
+  EXPECT_EQ(cmd.control, unicycle::Control::Zero());
+  EXPECT_EQ(solver->calls, 0);
+  EXPECT_EQ(guide.stats().solves, 0);
+  EXPECT_EQ(guide.stats().invalid_inputs, 1);
+  EXPECT_EQ(guide.stats().fallbacks, 1);
+
+  // With a plan, an invalid input falls back on it. A NaN period length
+  // does not poison the plan's clock either.
+  ASSERT_EQ(guide.Step(LeadInput(), 0.1).source, CommandSource::kPlan);
+  NmpcInput bad_ellipse = LeadInput();
+  bad_ellipse.next.shape(0, 0) = -1.0;
+  EXPECT_NO_THROW(cmd = guide.Step(bad_ellipse, std::numeric_limits<double>::quiet_NaN()));
+  EXPECT_EQ(cmd.status, SolveStatus::kInvalidInput);
+  EXPECT_EQ(cmd.source, CommandSource::kFallbackPlan);
+  EXPECT_TRUE(cmd.control.allFinite());
+  EXPECT_EQ(cmd.control, guide.plan()->first_control);  // age 0: NaN counted as no time
+  EXPECT_EQ(solver->calls, 1);
+  EXPECT_EQ(guide.stats().invalid_inputs, 2);
+}
+
+TEST(GuideDeathTest, ControlAtANaNTimeGivesAFiniteControl) {
+  // ControlAt(t) turns t into a knot index; a NaN must not become an
+  // out-of-range index. Run in a child process, since it may crash.
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  Guide guide(NmpcParams{}, MakeTestSolver());
+  ASSERT_EQ(guide.Step(LeadInput(), 0.1).source, CommandSource::kPlan);
+  EXPECT_EXIT(
+      {
+        const unicycle::Control u = guide.ControlAt(std::numeric_limits<double>::quiet_NaN());
+        std::exit(u.allFinite() ? 0 : 1);
+      },
+      ::testing::ExitedWithCode(0), "");
+}
+
+// --- Closed loop along a long corridor ------------------------------------------
+
+// A straight corridor along +x, 40 m long and 3 m wide, covered by five
+// ellipses that overlap by 3 m; the waypoints are the overlap centres and
+// the exit at the far end.
+Route CorridorRoute() {
+  Route route;
+  for (int i = 0; i < 5; ++i) {
+    route.ellipses.push_back(Axis({4.0 + 8.0 * i, 0.0}, 5.5, 1.5));
+    route.waypoints.emplace_back(i < 4 ? 8.0 + 8.0 * i : 40.0, 0.0);
+  }
+  return route;
+}
+
+// The paper's simulated target without occlusion: it walks toward the agent
+// at 1 m/s while the agent is more than 1 m away, facing where it walks.
+struct FollowerHuman {
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();
+  double yaw = 0.0;
+  void Step(const Eigen::Vector2d& agent, double dt) {
+    const Eigen::Vector2d d = agent - position;
+    if (d.norm() <= 1.0) return;
+    yaw = std::atan2(d.y(), d.x());
+    position += std::min(1.0 * dt, d.norm() - 1.0) * d.normalized();
+  }
+};
+
+TEST(GuideTest, LeadsTheHumanTheWholeWayAlongALongCorridor) {
+  const Route route = CorridorRoute();
+  const Eigen::Vector2d exit = route.waypoints.back();
+  RouteFollower follower(route, 3.0);
+  Guide guide(NmpcParams{}, MakeTestSolver());
+  FollowerHuman human;
+  unicycle::State uav;
+  uav << 2.0, 0.0, 0.0, 0.0, 0.0;
+  NmpcInput input;
+  const double dt = 0.1;
+  constexpr int kMaxSteps = 600;  // 60 s for 38 m at 1 m/s
+  Iterate previous, expected_start;
+  previous.Resize(guide.problem());
+  expected_start.Resize(guide.problem());
+  bool had_plan = false;
+  int switches = 0, steps = 0, behind = 0;
+  double max_gap = 0.0;
+
+  for (; steps < kMaxSteps; ++steps) {
+    input.initial = uav;
+    input.human = human.position;
+    input.human_yaw = human.yaw;
+    follower.Update(uav.head<2>(), &input);
+    const int retries_before = guide.stats().cold_retries;
+    const GuideCommand& cmd = guide.Step(input, dt);
+    ASSERT_EQ(cmd.source, CommandSource::kPlan)
+        << "step " << steps << ": " << ToString(cmd.status) << " at x=" << uav.x();
+
+    // The switch step is the documented rule applied to the start the plan
+    // was solved from: the shifted previous plan, or a cold start when the
+    // guide had to retry cold.
+    const NmpcProblem& p = guide.problem();
+    if (had_plan && guide.stats().cold_retries == retries_before) {
+      ShiftIterate(p, previous, dt, uav, &expected_start);
+    } else {
+      ColdStart(p, uav, &expected_start);
+    }
+    EXPECT_EQ(p.switch_step(), p.ChooseSwitchStep(input.next, expected_start.z.data()))
+        << "step " << steps;
+    if (p.switch_step() > 1 && p.switch_step() <= p.steps()) ++switches;
+    // Every knot of the flown plan is in its active ellipse.
+    const Eigen::VectorXd& z = guide.plan()->iterate.z;
+    for (int k = 1; k <= p.steps(); ++k) {
+      ASSERT_LE(p.ActiveEllipse(k).Level(p.StateAt(z.data(), k).head<2>()), 1.0 + 1e-6)
+          << "step " << steps << " knot " << k;
+    }
+    previous = guide.plan()->iterate;
+    had_plan = true;
+
+    uav = unicycle::Rk4Step(uav, guide.ControlAt(0.0), guide.ControlAt(dt), dt);
+    human.Step(uav.head<2>(), dt);
+    // Leading: the agent is ahead of the human, within the 7.5 m the human
+    // can see.
+    if (uav.x() < human.position.x()) ++behind;
+    max_gap = std::max(max_gap, (uav.head<2>() - human.position).norm());
+    // The agent stays in the corridor.
+    bool inside = false;
+    for (const Ellipse& e : route.ellipses) inside = inside || e.Contains(uav.head<2>(), 1e-3);
+    ASSERT_TRUE(inside) << "step " << steps << " agent left the free space at " << uav.x() << ", "
+                        << uav.y();
+    if ((human.position - exit).norm() <= 2.0) break;
+  }
+  EXPECT_LT(steps, kMaxSteps) << "the human stopped at x=" << human.position.x()
+                              << " and the agent at x=" << uav.x();
+  EXPECT_LE((human.position - exit).norm(), 2.0);
+  EXPECT_EQ(guide.stats().fallbacks, 0);
+  EXPECT_EQ(guide.stats().brakes, 0);
+  // Every warm-started solve succeeded, across each of the four ellipse
+  // switches too (no cold retry was needed).
+  EXPECT_EQ(guide.stats().cold_retries, 0);
+  EXPECT_EQ(behind, 0);
+  EXPECT_LT(max_gap, 7.5);
+  EXPECT_EQ(follower.leg(), follower.legs() - 1);
+  EXPECT_GT(switches, 0) << "the loop never planned across an ellipse switch";
+  RecordProperty("steps", steps);
+  RecordProperty("cold_retries", guide.stats().cold_retries);
+}
+
+}  // namespace
+}  // namespace evacsim::guidance

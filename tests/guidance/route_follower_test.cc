@@ -1,0 +1,114 @@
+// The route follower: legs, the ellipses handed to the NMPC and the
+// look-ahead goal.
+#include "guidance/route_follower.h"
+
+#include <gtest/gtest.h>
+
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace evacsim::guidance {
+namespace {
+
+Ellipse Axis(const Eigen::Vector2d& center, double a, double b) {
+  Ellipse e;
+  e.center = center;
+  e.shape = Eigen::Vector2d(1.0 / (a * a), 1.0 / (b * b)).asDiagonal();
+  return e;
+}
+
+// Three ellipses along +x overlapping around x = 8 and x = 16.
+Route ThreeLegs() {
+  Route r;
+  for (int i = 0; i < 3; ++i) {
+    r.ellipses.push_back(Axis({4.0 + 8.0 * i, 0.0}, 5.5, 1.5));
+    r.waypoints.emplace_back(i < 2 ? 8.0 + 8.0 * i : 22.0, 0.0);
+  }
+  return r;
+}
+
+TEST(RouteFollowerTest, HandsCurrentAndNextEllipsesAndANearGoal) {
+  RouteFollower f(ThreeLegs(), 3.0);
+  EXPECT_EQ(f.legs(), 3);
+  NmpcInput in;
+  f.Update({1.0, 0.0}, &in);
+  EXPECT_EQ(f.leg(), 0);
+  EXPECT_EQ(in.current.center, Eigen::Vector2d(4.0, 0.0));
+  EXPECT_EQ(in.next.center, Eigen::Vector2d(12.0, 0.0));
+  // Waypoint 7 m away: the goal is held 3 m ahead toward it.
+  EXPECT_NEAR((in.goal - Eigen::Vector2d(4.0, 0.0)).norm(), 0.0, 1e-12);
+
+  f.Update({6.0, 0.0}, &in);  // in ellipse 0 only (ellipse 1 starts at 6.5)
+  EXPECT_EQ(f.leg(), 0);
+  EXPECT_NEAR((in.goal - Eigen::Vector2d(8.0, 0.0)).norm(), 0.0, 1e-12);  // within reach
+
+  f.Update({7.0, 0.0}, &in);  // inside the next ellipse: the next leg
+  EXPECT_EQ(f.leg(), 1);
+  EXPECT_EQ(in.current.center, Eigen::Vector2d(12.0, 0.0));
+  EXPECT_EQ(in.next.center, Eigen::Vector2d(20.0, 0.0));
+  EXPECT_NEAR((in.goal - Eigen::Vector2d(10.0, 0.0)).norm(), 0.0, 1e-12);
+
+  f.Update({1.0, 0.0}, &in);  // legs never go back
+  EXPECT_EQ(f.leg(), 1);
+
+  f.Update({21.0, 0.0}, &in);  // the last leg: next is the current one, goal the exit
+  EXPECT_EQ(f.leg(), 2);
+  EXPECT_EQ(in.current.center, in.next.center);
+  EXPECT_NEAR((in.goal - Eigen::Vector2d(22.0, 0.0)).norm(), 0.0, 1e-12);
+}
+
+TEST(RouteFollowerTest, SkipsLegsWhenSeveralEllipsesContainTheAgent) {
+  Route r = ThreeLegs();
+  r.ellipses[1] = Axis({12.0, 0.0}, 20.0, 1.5);  // covers all of ellipse 0's axis
+  RouteFollower f(r, 3.0);
+  NmpcInput in;
+  f.Update({15.0, 0.0}, &in);  // inside ellipses 1 and 2
+  EXPECT_EQ(f.leg(), 2);
+}
+
+TEST(RouteFollowerTest, RetractsTowardTheRejoinPointWhileTheHumanIsLost) {
+  RouteFollower f(ThreeLegs(), 3.0);
+  NmpcInput in;
+  f.Update({7.0, 0.0}, &in);
+  ASSERT_EQ(f.leg(), 1);
+  in.human_lost = true;
+  in.rejoin_point = {2.0, 0.0};  // in ellipse 0 only
+  f.Update({10.0, 0.0}, &in);    // in ellipse 1 only: back toward waypoint 0
+  EXPECT_EQ(f.leg(), 1);
+  EXPECT_EQ(in.current.center, Eigen::Vector2d(12.0, 0.0));
+  EXPECT_EQ(in.next.center, Eigen::Vector2d(4.0, 0.0));  // the previous ellipse
+  EXPECT_NEAR((in.goal - Eigen::Vector2d(8.0, 0.0)).norm(), 0.0, 1e-12);
+  f.Update({8.0, 0.0}, &in);  // inside the previous ellipse: the leg steps back
+  EXPECT_EQ(f.leg(), 0);
+  EXPECT_EQ(in.current.center, Eigen::Vector2d(4.0, 0.0));
+  EXPECT_NEAR((in.goal - Eigen::Vector2d(5.0, 0.0)).norm(), 0.0, 1e-12);  // 3 m toward (2, 0)
+  in.human_lost = false;  // sight regained: on along the route
+  f.Update({8.0, 0.0}, &in);
+  EXPECT_EQ(f.leg(), 1);
+  EXPECT_EQ(in.next.center, Eigen::Vector2d(20.0, 0.0));
+}
+
+TEST(RouteFollowerTest, RejectsBadRoutes) {
+  EXPECT_THROW(RouteFollower(Route{}, 3.0), std::invalid_argument);
+  Route r = ThreeLegs();
+  r.waypoints.pop_back();
+  EXPECT_THROW(RouteFollower(r, 3.0), std::invalid_argument);
+  EXPECT_THROW(RouteFollower(ThreeLegs(), 0.0), std::invalid_argument);
+  EXPECT_THROW(RouteFollower(ThreeLegs(), std::numeric_limits<double>::quiet_NaN()),
+               std::invalid_argument);
+  r = ThreeLegs();
+  r.ellipses[1].shape(0, 0) = -1.0;
+  try {
+    RouteFollower f(r, 3.0);
+    ADD_FAILURE() << "a bad ellipse was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("route ellipse 1"), std::string::npos) << e.what();
+  }
+  r = ThreeLegs();
+  r.waypoints[2].x() = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(RouteFollower(r, 3.0), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace evacsim::guidance
