@@ -21,8 +21,10 @@ struct Ellipse {
   }
 };
 
-// Throws std::invalid_argument naming `name` unless the centre is finite and
-// the shape matrix is finite, symmetric and positive definite.
+// The centre is finite and the shape matrix finite, symmetric and positive
+// definite. Does not allocate.
+bool IsWellFormed(const Ellipse& ellipse);
+// Throws std::invalid_argument naming `name` unless IsWellFormed.
 void ValidateEllipse(const Ellipse& ellipse, const std::string& name);
 
 }  // namespace evacsim::guidance

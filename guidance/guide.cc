@@ -56,9 +56,9 @@ const GuideCommand& Guide::Step(const NmpcInput& input, double since_last_s) {
     solver_->Solve(problem_, start_, &results_[slot]);
     ++stats_.solves;
     if (!IsUsable(results_[slot].status) && start_.has_duals) {
-      // A warm start from a plan made under another ellipse assignment or
-      // another viewpoint can lead the solver into restoration and a false
-      // verdict of infeasibility; one cold retry recovers nearly all of them.
+      // A safety net: a warm start far from the new solution (the person
+      // turned, sight was regained) can stall the solver where a cold start
+      // converges. It did not fire in the benchmark (README).
       const double warm_ms = results_[slot].solve_ms;
       const int warm_iterations = results_[slot].iterations;
       ColdStart(problem_, input.initial, &start_);
@@ -108,6 +108,7 @@ unicycle::Control Guide::ControlAt(double t) const {
   if (command_.source == CommandSource::kBrake || !has_plan_) return brake_;
   const SolveResult& plan = results_[plan_];
   const int n = problem_.steps();
+  if (!std::isfinite(t)) t = 0.0;  // NaN would pass the clamp and index out of range
   const double pos = std::clamp((plan_age_s_ + t) / problem_.params().step_s(), 0.0,
                                 static_cast<double>(n));
   const int j = std::min(static_cast<int>(pos), n - 1);

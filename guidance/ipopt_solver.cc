@@ -186,6 +186,9 @@ class IpoptSolver : public NmpcSolver {
     if (settings.derivative_test) {
       o->SetStringValue("derivative_test", "second-order");
       o->SetNumericValue("derivative_test_tol", 1e-5);
+      // The default step (1e-8) on an objective of hundreds leaves rounding
+      // noise above the tolerance at N = 40.
+      o->SetNumericValue("derivative_test_perturbation", 1e-6);
       o->SetStringValue("derivative_test_print_all", "no");
     }
     for (const auto& [name, value] : settings.options) SetOption(*o, name, value);

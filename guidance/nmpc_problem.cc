@@ -141,8 +141,6 @@ LocalHess MidpointEllipseHessian(const Midpoint& m, const Ellipse& e, double h) 
          MidpointCurvature(m, nu, h);
 }
 
-bool Finite(const Ellipse& e) { return e.center.allFinite() && e.shape.allFinite(); }
-
 }  // namespace
 
 std::string CheckInput(const NmpcInput& in) {
@@ -158,7 +156,7 @@ std::string CheckInput(const NmpcInput& in) {
     return "NMPC input context_sum must be finite and >= 0";
   }
   for (const auto& [e, name] : {std::pair{&in.current, "current"}, std::pair{&in.next, "next"}}) {
-    if (!Finite(*e)) return std::string("NMPC input ellipse ") + name + " is not finite";
+    if (IsWellFormed(*e)) continue;  // the message below is built only on failure
     try {
       ValidateEllipse(*e, std::string("NMPC input ellipse ") + name);
     } catch (const std::invalid_argument& err) {
