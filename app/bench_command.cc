@@ -4,9 +4,9 @@
 #include <cstdio>
 #include <iostream>
 #include <map>
-#include <string>
 #include <nlohmann/json.hpp>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "app/commands.h"
@@ -49,8 +49,8 @@ Corridor BentCorridor() {
     const int pieces = static_cast<int>(std::ceil(d.norm() / 8.0));
     for (int i = 0; i < pieces; ++i) {
       const Eigen::Vector2d m = a + d * ((i + 0.5) / pieces);
-      c.ellipses.push_back(MakeEllipse(m, 0.5 * d.norm() / pieces + 1.6, w * 1.1,
-                                       std::atan2(d.y(), d.x())));
+      c.ellipses.push_back(
+          MakeEllipse(m, 0.5 * d.norm() / pieces + 1.6, w * 1.1, std::atan2(d.y(), d.x())));
     }
   };
   auto corner = [&](Eigen::Vector2d p) { c.ellipses.push_back(MakeEllipse(p, 2.0, 2.0, 0.0)); };

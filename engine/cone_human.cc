@@ -7,7 +7,9 @@
 
 namespace evacsim::engine {
 
-double WrapAngle(double a) { return std::remainder(a, 2.0 * M_PI); }
+double WrapAngle(double a) {
+  return std::remainder(a, 2.0 * M_PI);
+}
 
 void ConeHumanParams::Validate() const {
   auto check = [](const char* name, double v, bool ok) {

@@ -139,6 +139,8 @@ double Percentile(std::vector<double> v, double q) {
   return v[lo] + (pos - lo) * (v[hi] - v[lo]);
 }
 
-double Median(std::vector<double> v) { return Percentile(std::move(v), 0.5); }
+double Median(std::vector<double> v) {
+  return Percentile(std::move(v), 0.5);
+}
 
 }  // namespace evacsim::engine

@@ -18,8 +18,8 @@ namespace evacsim::engine {
 
 struct TrialConfig {
   guidance::NmpcParams nmpc;
-  double lookahead_m = 3.0;   // sequential goal distance (RouteFollower)
-  double context_sum = 0.0;   // sum of P_context in range (turning points come with the map)
+  double lookahead_m = 3.0;  // sequential goal distance (RouteFollower)
+  double context_sum = 0.0;  // sum of P_context in range (turning points come with the map)
   ConeHumanParams human;
   Pose2 human_start;
   guidance::unicycle::State uav_start = guidance::unicycle::State::Zero();
@@ -37,9 +37,9 @@ struct TrialStep {
   double t = 0.0;
   Pose2 human;
   guidance::unicycle::State uav = guidance::unicycle::State::Zero();
-  bool visible = false;      // the human sees the UAV (attention)
+  bool visible = false;  // the human sees the UAV (attention)
   bool uav_sees_human = false;
-  int leg = 0;               // route leg, i.e. the sequential goal index
+  int leg = 0;  // route leg, i.e. the sequential goal index
   guidance::SolveStatus status = guidance::SolveStatus::kSolverError;
   guidance::CommandSource source = guidance::CommandSource::kBrake;
   int iterations = 0;
@@ -49,9 +49,9 @@ struct TrialStep {
 
 struct TrialResult {
   bool reached = false;
-  double tmt_s = 0.0;          // time until the human is within exit_radius (or the cap)
-  double attention_rate = 0.0; // fraction of steps in which the human sees the UAV
-  int collisions = 0;          // steps with the UAV centre outside free space
+  double tmt_s = 0.0;           // time until the human is within exit_radius (or the cap)
+  double attention_rate = 0.0;  // fraction of steps in which the human sees the UAV
+  int collisions = 0;           // steps with the UAV centre outside free space
   guidance::GuideStats guide;
   std::vector<TrialStep> steps;
 };

@@ -109,8 +109,8 @@ unicycle::Control Guide::ControlAt(double t) const {
   const SolveResult& plan = results_[plan_];
   const int n = problem_.steps();
   if (!std::isfinite(t)) t = 0.0;  // NaN would pass the clamp and index out of range
-  const double pos = std::clamp((plan_age_s_ + t) / problem_.params().step_s(), 0.0,
-                                static_cast<double>(n));
+  const double pos =
+      std::clamp((plan_age_s_ + t) / problem_.params().step_s(), 0.0, static_cast<double>(n));
   const int j = std::min(static_cast<int>(pos), n - 1);
   const double s = pos - j;
   return (1.0 - s) * plan.controls.col(j) + s * plan.controls.col(j + 1);

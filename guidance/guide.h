@@ -25,9 +25,9 @@ struct GuideCommand {
 
 struct GuideStats {
   int steps = 0;
-  int solves = 0;       // periods solved (an invalid input is not solved)
-  int cold_retries = 0; // failed warm solves retried from a cold start
-  int fallbacks = 0;    // periods not flown on a fresh plan (kFallbackPlan + kBrake)
+  int solves = 0;        // periods solved (an invalid input is not solved)
+  int cold_retries = 0;  // failed warm solves retried from a cold start
+  int fallbacks = 0;     // periods not flown on a fresh plan (kFallbackPlan + kBrake)
   int brakes = 0;
   int invalid_inputs = 0;
 };

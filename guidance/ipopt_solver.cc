@@ -3,13 +3,12 @@
 #include <IpIpoptApplication.hpp>
 #include <IpSolveStatistics.hpp>
 #include <IpTNLP.hpp>
-
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
+#include <exception>
 #include <stdexcept>
 #include <string>
-#include <exception>
 
 #include "guidance/nmpc_solver.h"
 
@@ -43,15 +42,14 @@ class NmpcTnlp : public Ipopt::TNLP {
     return true;
   }
 
-  bool get_bounds_info(Index, Number* x_l, Number* x_u, Index, Number* g_l,
-                       Number* g_u) override {
+  bool get_bounds_info(Index, Number* x_l, Number* x_u, Index, Number* g_l, Number* g_u) override {
     problem_->VariableBounds(x_l, x_u);
     problem_->ConstraintBounds(g_l, g_u);
     return true;
   }
 
-  bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number* z_l,
-                          Number* z_u, Index m, bool init_lambda, Number* lambda) override {
+  bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number* z_l, Number* z_u,
+                          Index m, bool init_lambda, Number* lambda) override {
     if (init_x) std::copy_n(start_->z.data(), n, x);
     if (init_z) {
       std::copy_n(start_->z_lower.data(), n, z_l);
@@ -157,7 +155,7 @@ void SetOption(Ipopt::OptionsList& o, const std::string& name, const std::string
   } else {
     const double as_number = std::strtod(value.c_str(), &end);
     ok = !value.empty() && *end == '\0' ? o.SetNumericValue(name, as_number)
-                                         : o.SetStringValue(name, value);
+                                        : o.SetStringValue(name, value);
   }
   if (!ok) throw std::invalid_argument("Ipopt option " + name + "=" + value + " was refused");
 }
@@ -230,8 +228,8 @@ class IpoptSolver : public NmpcSolver {
                         std::chrono::duration<double>(settings_.max_wall_s)));
     // The structure (sizes, patterns) is fixed per problem, so after the first
     // solve Ipopt re-uses its NLP objects instead of building them anew.
-    const bool same_structure = structured_for_ == &problem &&
-                                n_ == problem.num_variables() && m_ == problem.num_constraints();
+    const bool same_structure = structured_for_ == &problem && n_ == problem.num_variables() &&
+                                m_ == problem.num_constraints();
     Ipopt::ApplicationReturnStatus status;
     try {
       status = same_structure ? app_->ReOptimizeTNLP(tnlp_) : app_->OptimizeTNLP(tnlp_);

@@ -8,19 +8,19 @@ namespace evacsim::guidance {
 // constraints bound the position. The speed limits suit a small indoor
 // guiding UAV that must outpace a walking person (1 m/s) without rushing.
 struct UnicycleBounds {
-  double v_min = 0.0;        // m/s; no reversing: the UAV faces where it flies
-  double v_max = 2.0;        // m/s
-  double omega_max = 1.5;    // rad/s
-  double a_max = 1.5;        // m/s^2
-  double alpha_max = 3.0;    // rad/s^2
+  double v_min = 0.0;      // m/s; no reversing: the UAV faces where it flies
+  double v_max = 2.0;      // m/s
+  double omega_max = 1.5;  // rad/s
+  double a_max = 1.5;      // m/s^2
+  double alpha_max = 3.0;  // rad/s^2
 };
 
 struct NmpcParams {
-  int steps = 40;              // N: collocation intervals in the horizon
-  double horizon_s = 5.0;      // the horizon spans N steps of horizon_s / N
-  double beta = 4.0;           // sigmoid steepness (Eq. 2)
-  double c = 4.0;              // sigmoid offset (Eq. 2)
-  double gamma = 0.95;         // T_k = 1 - gamma^k (Eq. 4)
+  int steps = 40;                   // N: collocation intervals in the horizon
+  double horizon_s = 5.0;           // the horizon spans N steps of horizon_s / N
+  double beta = 4.0;                // sigmoid steepness (Eq. 2)
+  double c = 4.0;                   // sigmoid offset (Eq. 2)
+  double gamma = 0.95;              // T_k = 1 - gamma^k (Eq. 4)
   double viewpoint_distance = 2.0;  // r (Eq. 1), metres ahead of the human
   double control_weight = 0.1;      // g (Eq. 7a)
   UnicycleBounds bounds;

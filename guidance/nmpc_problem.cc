@@ -25,10 +25,7 @@ using LocalJac = Eigen::Matrix<double, kNx, kNl>;
 using LocalHess = Eigen::Matrix<double, kNl, kNl>;
 
 // Local indices (0..13) of the interval variables.
-enum Local {
-  kX0 = 0, kY0, kTh0, kV0, kOm0, kA0, kAl0,
-  kX1, kY1, kTh1, kV1, kOm1, kA1, kAl1
-};
+enum Local { kX0 = 0, kY0, kTh0, kV0, kOm0, kA0, kAl0, kX1, kY1, kTh1, kV1, kOm1, kA1, kAl1 };
 
 // Structural columns of each defect row: x and y depend on the position,
 // heading and speed at both ends and, through the midpoint, on omega and a;
@@ -54,13 +51,14 @@ bool DefectHessianEntry(int i, int j) {
 
 bool MidpointHessianEntry(int i, int j) {
   auto in = [](int l) {
-    return std::find(kMidpointColumns.begin(), kMidpointColumns.end(), l) !=
-           kMidpointColumns.end();
+    return std::find(kMidpointColumns.begin(), kMidpointColumns.end(), l) != kMidpointColumns.end();
   };
   return in(i) && in(j);
 }
 
-Knot KnotAt(const double* z, int k) { return Eigen::Map<const Knot>(z + kNz * k); }
+Knot KnotAt(const double* z, int k) {
+  return Eigen::Map<const Knot>(z + kNz * k);
+}
 
 // The Hermite-Simpson midpoint of one interval and its derivatives.
 struct Midpoint {
@@ -126,7 +124,9 @@ LocalHess DefectHessian(const Midpoint& m, const State& lambda, double h) {
   return -h / 6.0 * out;
 }
 
-double EllipseLevel(const Ellipse& e, const Eigen::Vector2d& p) { return e.Level(p); }
+double EllipseLevel(const Ellipse& e, const Eigen::Vector2d& p) {
+  return e.Level(p);
+}
 
 LocalRow MidpointEllipseJacobian(const Midpoint& m, const Ellipse& e) {
   const Eigen::Vector2d grad = 2.0 * e.shape * (m.zc.head<2>() - e.center);
@@ -190,7 +190,9 @@ int NmpcProblem::ChooseSwitchStep(const Ellipse& next, const double* z_warm) con
   return steps() + 1;
 }
 
-double NmpcProblem::StepWeight(int k) const { return 1.0 - std::pow(params_.gamma, k); }
+double NmpcProblem::StepWeight(int k) const {
+  return 1.0 - std::pow(params_.gamma, k);
+}
 
 void NmpcProblem::VariableBounds(double* lo, double* hi) const {
   const UnicycleBounds& b = params_.bounds;

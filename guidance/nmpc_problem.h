@@ -131,8 +131,8 @@ class NmpcProblem {
   // position block (x, y) and the two control diagonals.
   std::vector<Entry> hess_interval_;  // all intervals, flattened
   int hess_interval_stride_ = 0;
-  std::vector<int> hess_position_;    // 3 per knot: (x,x) (y,x) (y,y)
-  std::vector<int> hess_control_;     // 2 per knot: (a,a) (alpha,alpha)
+  std::vector<int> hess_position_;  // 3 per knot: (x,x) (y,x) (y,y)
+  std::vector<int> hess_control_;   // 2 per knot: (a,a) (alpha,alpha)
 };
 
 }  // namespace evacsim::guidance

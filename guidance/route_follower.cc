@@ -40,8 +40,8 @@ void RouteFollower::Update(const Eigen::Vector2d& agent, NmpcInput* input) {
   input->current = e[leg_];
   const Eigen::Vector2d to_goal = target - agent;
   const double dist = to_goal.norm();
-  input->goal = dist > lookahead_m_ ? Eigen::Vector2d(agent + to_goal * (lookahead_m_ / dist))
-                                    : target;
+  input->goal =
+      dist > lookahead_m_ ? Eigen::Vector2d(agent + to_goal * (lookahead_m_ / dist)) : target;
 }
 
 }  // namespace evacsim::guidance

@@ -10,8 +10,8 @@ namespace evacsim::guidance {
 class NmpcProblem;
 
 enum class SolveStatus {
-  kSuccess,           // converged to the requested tolerance
-  kAcceptable,        // converged to the acceptable tolerance only
+  kSuccess,     // converged to the requested tolerance
+  kAcceptable,  // converged to the acceptable tolerance only
   kMaxIterations,
   kTimeLimit,
   kInfeasible,        // the solver concluded the constraints cannot hold

@@ -28,8 +28,7 @@ struct Partials {
   double value, h, g, hh, hg, gg;
 };
 
-ScalarField2 Compose(const Partials& phi, const Eigen::Vector2d& e_h,
-                     const Eigen::Vector2d& e_g) {
+ScalarField2 Compose(const Partials& phi, const Eigen::Vector2d& e_h, const Eigen::Vector2d& e_g) {
   ScalarField2 out;
   out.value = phi.value;
   out.gradient = 2.0 * (phi.h * e_h + phi.g * e_g);

@@ -43,8 +43,8 @@ void ShiftBlocks(const double* src, double* dst, int count, int width, double sh
 
 }  // namespace
 
-void ShiftIterate(const NmpcProblem& problem, const Iterate& from, double dt,
-                  const State& initial, Iterate* out) {
+void ShiftIterate(const NmpcProblem& problem, const Iterate& from, double dt, const State& initial,
+                  Iterate* out) {
   const int n = problem.steps();
   const double h = problem.params().step_s();
   const double shift = dt / h;
