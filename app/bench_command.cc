@@ -17,7 +17,6 @@
 namespace evacsim::app {
 namespace {
 
-using engine::MakeEllipse;
 using guidance::Ellipse;
 
 // The point on the segment between two centres that is deepest inside both.
@@ -49,11 +48,13 @@ Corridor BentCorridor() {
     const int pieces = static_cast<int>(std::ceil(d.norm() / 8.0));
     for (int i = 0; i < pieces; ++i) {
       const Eigen::Vector2d m = a + d * ((i + 0.5) / pieces);
-      c.ellipses.push_back(
-          MakeEllipse(m, 0.5 * d.norm() / pieces + 1.6, w * 1.1, std::atan2(d.y(), d.x())));
+      c.ellipses.push_back(guidance::EllipseFromAxes(m, 0.5 * d.norm() / pieces + 1.6, w * 1.1,
+                                                     std::atan2(d.y(), d.x())));
     }
   };
-  auto corner = [&](Eigen::Vector2d p) { c.ellipses.push_back(MakeEllipse(p, 2.0, 2.0, 0.0)); };
+  auto corner = [&](Eigen::Vector2d p) {
+    c.ellipses.push_back(guidance::EllipseFromAxes(p, 2.0, 2.0, 0.0));
+  };
   straight({0, 0}, {20, 0});
   corner({21, 1});
   straight({22, 2}, {22, 20});

@@ -1,6 +1,5 @@
 #include "engine/ellipse_world.h"
 
-#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -28,16 +27,6 @@ bool EllipseWorld::LineOfSight(const Eigen::Vector2d& a, const Eigen::Vector2d& 
     if (!IsFree(a + (b - a) * (static_cast<double>(i) / n))) return false;
   }
   return true;
-}
-
-guidance::Ellipse MakeEllipse(const Eigen::Vector2d& center, double a, double b, double angle) {
-  if (!(a > 0.0) || !(b > 0.0)) throw std::invalid_argument("ellipse semi-axes must be > 0");
-  const Eigen::Matrix2d r = Eigen::Rotation2Dd(angle).toRotationMatrix();
-  guidance::Ellipse e;
-  e.center = center;
-  e.shape = r * Eigen::Vector2d(1.0 / (a * a), 1.0 / (b * b)).asDiagonal() * r.transpose();
-  e.shape(1, 0) = e.shape(0, 1);  // exactly symmetric
-  return e;
 }
 
 }  // namespace evacsim::engine

@@ -24,7 +24,4 @@ class EllipseWorld {
   std::vector<guidance::Ellipse> free_space_;
 };
 
-// Semi-axes a, b (metres) along a frame turned by `angle` (rad).
-guidance::Ellipse MakeEllipse(const Eigen::Vector2d& center, double a, double b, double angle);
-
 }  // namespace evacsim::engine

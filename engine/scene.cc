@@ -492,7 +492,8 @@ TrialSetup MakeTrialSetup(const Scene& scene) {
   for (size_t i = 0; i < scene.world.ellipses.size(); ++i) {
     const EllipseSpec& s = scene.world.ellipses[i];
     try {
-      ellipses.push_back(MakeEllipse(s.center, s.axes.x(), s.axes.y(), s.angle_deg * M_PI / 180.0));
+      ellipses.push_back(
+          guidance::EllipseFromAxes(s.center, s.axes.x(), s.axes.y(), s.angle_deg * M_PI / 180.0));
     } catch (const std::invalid_argument& e) {
       throw fail(s.line, "world.ellipses[" + std::to_string(i) + "]: " + e.what());
     }

@@ -1,5 +1,6 @@
 #include "guidance/ellipse.h"
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -18,6 +19,18 @@ bool PositiveDefinite(const Eigen::Matrix2d& s) {
 }
 
 }  // namespace
+
+Ellipse EllipseFromAxes(const Eigen::Vector2d& center, double a, double b, double angle) {
+  if (!(a > 0.0) || !(b > 0.0) || !std::isfinite(a) || !std::isfinite(b)) {
+    throw std::invalid_argument("ellipse semi-axes must be finite and > 0");
+  }
+  const Eigen::Matrix2d r = Eigen::Rotation2Dd(angle).toRotationMatrix();
+  Ellipse e;
+  e.center = center;
+  e.shape = r * Eigen::Vector2d(1.0 / (a * a), 1.0 / (b * b)).asDiagonal() * r.transpose();
+  e.shape(1, 0) = e.shape(0, 1);  // exactly symmetric
+  return e;
+}
 
 bool IsWellFormed(const Ellipse& e) {
   return e.center.allFinite() && e.shape.allFinite() && Symmetric(e.shape) &&

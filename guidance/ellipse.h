@@ -21,6 +21,10 @@ struct Ellipse {
   }
 };
 
+// Semi-axes a, b (metres) along a frame turned counter-clockwise by `angle`
+// (rad). Throws std::invalid_argument unless a and b are finite and > 0.
+Ellipse EllipseFromAxes(const Eigen::Vector2d& center, double a, double b, double angle = 0.0);
+
 // The centre is finite and the shape matrix finite, symmetric and positive
 // definite. Does not allocate.
 bool IsWellFormed(const Ellipse& ellipse);

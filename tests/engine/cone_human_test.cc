@@ -48,8 +48,8 @@ TEST(ConeHuman, SeesOnlyWithinRange) {
 
 TEST(ConeHuman, WallsOfTheWorldOcclude) {
   // An L-shaped corridor: east along y = 0, then north along x = 9.
-  const EllipseWorld world(
-      {MakeEllipse({0, 0}, 10.0, 1.0, 0.0), MakeEllipse({9, 5}, 1.0, 6.0, 0.0)});
+  const EllipseWorld world({guidance::EllipseFromAxes({0, 0}, 10.0, 1.0, 0.0),
+                            guidance::EllipseFromAxes({9, 5}, 1.0, 6.0, 0.0)});
   const ConeHuman::LineOfSight los = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
     return world.LineOfSight(a, b);
   };

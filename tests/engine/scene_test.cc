@@ -314,7 +314,7 @@ TEST(Scene, EmptyFileIsAnError) {
 // --- Routes through unions of ellipses. ---
 
 TEST(EllipseRoute, OneEllipseHoldingStartAndGoalIsTheWholeRoute) {
-  const std::vector<guidance::Ellipse> world = {MakeEllipse({0, 0}, 10, 5, 0)};
+  const std::vector<guidance::Ellipse> world = {guidance::EllipseFromAxes({0, 0}, 10, 5, 0)};
   guidance::Route route;
   ASSERT_TRUE(BuildEllipseRoute(world, {-7, 0}, {8, 1}, &route));
   ASSERT_EQ(route.ellipses.size(), 1u);
@@ -324,10 +324,10 @@ TEST(EllipseRoute, OneEllipseHoldingStartAndGoalIsTheWholeRoute) {
 TEST(EllipseRoute, ChainsOverlappingEllipsesAndSkipsDetours) {
   // A row of three, listed out of order, plus a side room off the first.
   const std::vector<guidance::Ellipse> world = {
-      MakeEllipse({16, 0}, 6, 2, 0),  // 0: the last of the row, holds the goal
-      MakeEllipse({0, 5}, 2, 4, 0),   // 1: side room off ellipse 2
-      MakeEllipse({0, 0}, 6, 2, 0),   // 2: holds the start
-      MakeEllipse({8, 0}, 6, 2, 0),   // 3: the middle
+      guidance::EllipseFromAxes({16, 0}, 6, 2, 0),  // 0: the last of the row, holds the goal
+      guidance::EllipseFromAxes({0, 5}, 2, 4, 0),   // 1: side room off ellipse 2
+      guidance::EllipseFromAxes({0, 0}, 6, 2, 0),   // 2: holds the start
+      guidance::EllipseFromAxes({8, 0}, 6, 2, 0),   // 3: the middle
   };
   guidance::Route route;
   const Eigen::Vector2d start(-4, 0), goal(19, 0);
@@ -350,8 +350,8 @@ TEST(EllipseRoute, ChainsOverlappingEllipsesAndSkipsDetours) {
 
 TEST(EllipseRoute, ThinOverlapStillGivesAWaypointInsideBoth) {
   // The two overlap only for x in [4, 6], where no point is 80% inside both.
-  const auto a = MakeEllipse({0, 0}, 6, 2, 0);
-  const auto b = MakeEllipse({10, 0}, 6, 2, 0);
+  const auto a = guidance::EllipseFromAxes({0, 0}, 6, 2, 0);
+  const auto b = guidance::EllipseFromAxes({10, 0}, 6, 2, 0);
   Eigen::Vector2d p;
   ASSERT_TRUE(IntersectionPoint(a, b, &p));
   EXPECT_LT(a.Level(p), 1.0);
@@ -361,8 +361,9 @@ TEST(EllipseRoute, ThinOverlapStillGivesAWaypointInsideBoth) {
 
 TEST(EllipseRoute, TurnsACornerOfRotatedEllipses) {
   // An L: east along y = 0, then a corridor turned to 90 degrees going north.
-  const std::vector<guidance::Ellipse> world = {MakeEllipse({0, 0}, 10, 1.2, 0),
-                                                MakeEllipse({9, 8}, 9, 1.2, M_PI / 2)};
+  const std::vector<guidance::Ellipse> world = {
+      guidance::EllipseFromAxes({0, 0}, 10, 1.2, 0),
+      guidance::EllipseFromAxes({9, 8}, 9, 1.2, M_PI / 2)};
   guidance::Route route;
   ASSERT_TRUE(BuildEllipseRoute(world, {-8, 0}, {9, 15}, &route));
   ASSERT_EQ(route.ellipses.size(), 2u);
@@ -371,8 +372,8 @@ TEST(EllipseRoute, TurnsACornerOfRotatedEllipses) {
 }
 
 TEST(EllipseRoute, FailsWithoutAChainOrOutsideTheFreeSpace) {
-  const std::vector<guidance::Ellipse> world = {MakeEllipse({0, 0}, 5, 2, 0),
-                                                MakeEllipse({12, 0}, 5, 2, 0)};
+  const std::vector<guidance::Ellipse> world = {guidance::EllipseFromAxes({0, 0}, 5, 2, 0),
+                                                guidance::EllipseFromAxes({12, 0}, 5, 2, 0)};
   guidance::Route route;
   EXPECT_FALSE(BuildEllipseRoute(world, {0, 0}, {12, 0}, &route));  // a 2 m gap
   EXPECT_FALSE(BuildEllipseRoute(world, {0, 10}, {1, 0}, &route));  // start outside
@@ -381,8 +382,8 @@ TEST(EllipseRoute, FailsWithoutAChainOrOutsideTheFreeSpace) {
 }
 
 TEST(EllipseOverlap, DetectsCrossingsThatHoldNeitherCentre) {
-  const auto horizontal = MakeEllipse({0, 0}, 5, 0.5, 0);
-  const auto vertical = MakeEllipse({4, 3}, 0.5, 4, 0);  // crosses near (4, 0)
+  const auto horizontal = guidance::EllipseFromAxes({0, 0}, 5, 0.5, 0);
+  const auto vertical = guidance::EllipseFromAxes({4, 3}, 0.5, 4, 0);  // crosses near (4, 0)
   ASSERT_FALSE(horizontal.Contains(vertical.center));
   ASSERT_FALSE(vertical.Contains(horizontal.center));
   EXPECT_TRUE(EllipsesOverlap(horizontal, vertical));
@@ -392,11 +393,12 @@ TEST(EllipseOverlap, DetectsCrossingsThatHoldNeitherCentre) {
   EXPECT_TRUE(horizontal.Contains(p));
   EXPECT_TRUE(vertical.Contains(p));
 
-  const auto apart = MakeEllipse({4, 6}, 0.5, 4, 0);  // starts at y = 2: a gap
+  const auto apart = guidance::EllipseFromAxes({4, 6}, 0.5, 4, 0);  // starts at y = 2: a gap
   EXPECT_FALSE(EllipsesOverlap(horizontal, apart));
   EXPECT_FALSE(IntersectionPoint(horizontal, apart, &p));
   // One inside the other.
-  EXPECT_TRUE(EllipsesOverlap(MakeEllipse({0, 0}, 5, 5, 0), MakeEllipse({1, 1}, 1, 1, 0)));
+  EXPECT_TRUE(EllipsesOverlap(guidance::EllipseFromAxes({0, 0}, 5, 5, 0),
+                              guidance::EllipseFromAxes({1, 1}, 1, 1, 0)));
 }
 
 }  // namespace

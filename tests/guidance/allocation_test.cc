@@ -180,24 +180,14 @@ TEST(AllocationTest, TheCounterSeesNewAndEigenAllocations) {
 #endif
 }
 
-Ellipse Rotated(const Eigen::Vector2d& center, double a, double b, double angle) {
-  Eigen::Matrix2d r;
-  r << std::cos(angle), -std::sin(angle), std::sin(angle), std::cos(angle);
-  Ellipse e;
-  e.center = center;
-  e.shape = r * Eigen::Vector2d(1.0 / (a * a), 1.0 / (b * b)).asDiagonal() * r.transpose();
-  e.shape(1, 0) = e.shape(0, 1);
-  return e;
-}
-
 NmpcInput Input() {
   NmpcInput in;
   in.initial << 0.5, 0.2, 0.4, 0.8, 0.1;
   in.human = {-1.0, 0.0};
   in.human_yaw = 0.2;
   in.goal = {4.0, 2.0};
-  in.current = Rotated({0.0, 0.0}, 5.0, 2.0, 0.3);
-  in.next = Rotated({5.0, 3.0}, 2.0, 6.0, -0.4);
+  in.current = EllipseFromAxes({0.0, 0.0}, 5.0, 2.0, 0.3);
+  in.next = EllipseFromAxes({5.0, 3.0}, 2.0, 6.0, -0.4);
   in.context_sum = 0.35;
   return in;
 }

@@ -17,35 +17,13 @@
 #include "guidance/route_follower.h"
 #include "guidance/stage_cost.h"
 #include "guidance/warm_start.h"
+#include "tests/guidance/test_support.h"
 
 namespace evacsim::guidance {
 namespace {
 
-// Solves must not fail for the time they take on a loaded machine: the tests
-// assert what is solved, not how fast (speed is in the benchmarks).
-std::unique_ptr<NmpcSolver> MakeTestSolver() {
-  IpoptSettings settings;
-  settings.max_wall_s = 60.0;
-  return MakeIpoptSolver(settings);
-}
-
-Ellipse Axis(const Eigen::Vector2d& center, double a, double b) {
-  Ellipse e;
-  e.center = center;
-  e.shape = Eigen::Vector2d(1.0 / (a * a), 1.0 / (b * b)).asDiagonal();
-  return e;
-}
-
-NmpcInput LeadInput() {
-  NmpcInput in;
-  in.initial << 2.0, 0.0, 0.0, 0.0, 0.0;
-  in.human = {0.0, 0.0};
-  in.human_yaw = 0.0;
-  in.goal = {5.0, 0.0};
-  in.current = Axis({10.0, 0.0}, 15.0, 3.0);
-  in.next = in.current;
-  return in;
-}
+using test_support::LeadInput;
+using test_support::MakeTestSolver;
 
 // Delegates to Ipopt, but after `successes` usable solves reports `failure`
 // (keeping the delegate's otherwise plausible plan, which must not be flown).
@@ -245,7 +223,7 @@ TEST(GuideDeathTest, ControlAtANaNTimeGivesAFiniteControl) {
 Route CorridorRoute() {
   Route route;
   for (int i = 0; i < 5; ++i) {
-    route.ellipses.push_back(Axis({4.0 + 8.0 * i, 0.0}, 5.5, 1.5));
+    route.ellipses.push_back(EllipseFromAxes({4.0 + 8.0 * i, 0.0}, 5.5, 1.5));
     route.waypoints.emplace_back(i < 4 ? 8.0 + 8.0 * i : 40.0, 0.0);
   }
   return route;

@@ -20,49 +20,15 @@
 #include "guidance/solve_result.h"
 #include "guidance/stage_cost.h"
 #include "guidance/warm_start.h"
+#include "tests/guidance/test_support.h"
 
 namespace evacsim::guidance {
 namespace {
 
-// Solves must not fail for the time they take on a loaded machine: the tests
-// assert what is solved, not how fast (speed is in the benchmarks).
-std::unique_ptr<NmpcSolver> MakeTestSolver() {
-  IpoptSettings settings;
-  settings.max_wall_s = 60.0;
-  return MakeIpoptSolver(settings);
-}
+using test_support::LeadInput;
+using test_support::MakeTestSolver;
 
 using unicycle::kNx;
-
-Ellipse Axis(const Eigen::Vector2d& center, double a, double b) {
-  Ellipse e;
-  e.center = center;
-  e.shape = Eigen::Vector2d(1.0 / (a * a), 1.0 / (b * b)).asDiagonal();
-  return e;
-}
-
-Ellipse Rotated(const Eigen::Vector2d& center, double a, double b, double angle) {
-  Eigen::Matrix2d r;
-  r << std::cos(angle), -std::sin(angle), std::sin(angle), std::cos(angle);
-  Ellipse e;
-  e.center = center;
-  e.shape = r * Eigen::Vector2d(1.0 / (a * a), 1.0 / (b * b)).asDiagonal() * r.transpose();
-  e.shape(1, 0) = e.shape(0, 1);
-  return e;
-}
-
-// Human at the origin facing +x: the viewpoint is (2, 0). The agent starts
-// at the viewpoint, at rest, facing the goal 3 m ahead in a wide corridor.
-NmpcInput LeadInput() {
-  NmpcInput in;
-  in.initial << 2.0, 0.0, 0.0, 0.0, 0.0;
-  in.human = {0.0, 0.0};
-  in.human_yaw = 0.0;
-  in.goal = {5.0, 0.0};
-  in.current = Axis({10.0, 0.0}, 15.0, 3.0);
-  in.next = in.current;
-  return in;
-}
 
 struct Solved {
   NmpcProblem problem;
@@ -106,8 +72,8 @@ std::string RunIpoptDerivativeChecker(int steps, SolveStatus* status) {
   in.human = {-1.0, 0.0};
   in.human_yaw = 0.2;
   in.goal = {4.0, 2.0};
-  in.current = Rotated({0.0, 0.0}, 5.0, 2.0, 0.3);
-  in.next = Rotated({5.0, 3.0}, 2.0, 6.0, -0.4);
+  in.current = EllipseFromAxes({0.0, 0.0}, 5.0, 2.0, 0.3);
+  in.next = EllipseFromAxes({5.0, 3.0}, 2.0, 6.0, -0.4);
   in.context_sum = 0.35;
   problem.SetInput(in, steps / 2);
 
@@ -235,8 +201,8 @@ TEST(IpoptSolverTest, PlanStaysInItsActiveEllipsesAcrossASwitch) {
   in.human = {1.0, 0.0};
   in.human_yaw = 0.0;
   in.goal = {4.5, 3.5};
-  in.current = Axis({0.0, 0.0}, 5.0, 1.5);
-  in.next = Axis({4.5, 4.0}, 2.0, 5.0);
+  in.current = EllipseFromAxes({0.0, 0.0}, 5.0, 1.5);
+  in.next = EllipseFromAxes({4.5, 4.0}, 2.0, 5.0);
   ASSERT_FALSE(in.current.Contains(in.goal));
   ASSERT_TRUE(in.next.Contains(in.goal));
   ASSERT_FALSE(in.next.Contains(in.initial.head<2>()));
@@ -305,8 +271,8 @@ TEST(IpoptSolverTest, SwitchStepOfAFeasibleWarmStartKeepsTheProblemFeasible) {
   in.human = {4.44, 0.0};
   in.human_yaw = 0.0;
   in.goal = {8.0, 0.0};
-  in.current = Axis({4.0, 0.0}, 5.5, 1.5);  // x in [-1.5, 9.5]
-  in.next = Axis({12.0, 0.0}, 5.5, 1.5);    // x in [6.5, 17.5]
+  in.current = EllipseFromAxes({4.0, 0.0}, 5.5, 1.5);  // x in [-1.5, 9.5]
+  in.next = EllipseFromAxes({12.0, 0.0}, 5.5, 1.5);    // x in [6.5, 17.5]
   ASSERT_FALSE(in.next.Contains(in.initial.head<2>()));
   Iterate warm;
   warm.Resize(problem);
@@ -393,7 +359,7 @@ TEST(NmpcBehaviourTest, AgentFarFromTheViewpointComesBack) {
   in.human = {0.0, 0.0};
   in.human_yaw = 0.0;
   in.goal = {2.0, 5.0};
-  in.current = Axis({2.0, 2.0}, 10.0, 10.0);
+  in.current = EllipseFromAxes({2.0, 2.0}, 10.0, 10.0);
   in.next = in.current;
   const Eigen::Vector2d vp = Viewpoint(in.human, in.human_yaw, 2.0);
   const double d0 = (in.initial.head<2>() - vp).norm();

@@ -27,16 +27,6 @@ using unicycle::kNz;
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kStep = 1e-6;  // central-difference step
 
-Ellipse Rotated(const Eigen::Vector2d& center, double a, double b, double angle) {
-  Eigen::Matrix2d r;
-  r << std::cos(angle), -std::sin(angle), std::sin(angle), std::cos(angle);
-  Ellipse e;
-  e.center = center;
-  e.shape = r * Eigen::Vector2d(1.0 / (a * a), 1.0 / (b * b)).asDiagonal() * r.transpose();
-  e.shape(1, 0) = e.shape(0, 1);
-  return e;
-}
-
 // Distinct, rotated current and next ellipses (so that every cross term of
 // the ellipse Hessians is non-zero), and a context term.
 NmpcInput RandomInput(std::mt19937& rng) {
@@ -46,8 +36,8 @@ NmpcInput RandomInput(std::mt19937& rng) {
   in.human = {-1.5 + 0.5 * u(rng), 0.5 * u(rng)};
   in.human_yaw = 0.5 * u(rng);
   in.goal = {4.0 + u(rng), 2.0 + u(rng)};
-  in.current = Rotated({0.0, 0.0}, 5.0, 2.0, 0.3);
-  in.next = Rotated({5.0, 3.0}, 2.0, 6.0, -0.4);
+  in.current = EllipseFromAxes({0.0, 0.0}, 5.0, 2.0, 0.3);
+  in.next = EllipseFromAxes({5.0, 3.0}, 2.0, 6.0, -0.4);
   in.context_sum = 0.6 * pos(rng);
   return in;
 }

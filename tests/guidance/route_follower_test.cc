@@ -11,18 +11,11 @@
 namespace evacsim::guidance {
 namespace {
 
-Ellipse Axis(const Eigen::Vector2d& center, double a, double b) {
-  Ellipse e;
-  e.center = center;
-  e.shape = Eigen::Vector2d(1.0 / (a * a), 1.0 / (b * b)).asDiagonal();
-  return e;
-}
-
 // Three ellipses along +x overlapping around x = 8 and x = 16.
 Route ThreeLegs() {
   Route r;
   for (int i = 0; i < 3; ++i) {
-    r.ellipses.push_back(Axis({4.0 + 8.0 * i, 0.0}, 5.5, 1.5));
+    r.ellipses.push_back(EllipseFromAxes({4.0 + 8.0 * i, 0.0}, 5.5, 1.5));
     r.waypoints.emplace_back(i < 2 ? 8.0 + 8.0 * i : 22.0, 0.0);
   }
   return r;
@@ -60,7 +53,7 @@ TEST(RouteFollowerTest, HandsCurrentAndNextEllipsesAndANearGoal) {
 
 TEST(RouteFollowerTest, SkipsLegsWhenSeveralEllipsesContainTheAgent) {
   Route r = ThreeLegs();
-  r.ellipses[1] = Axis({12.0, 0.0}, 20.0, 1.5);  // covers all of ellipse 0's axis
+  r.ellipses[1] = EllipseFromAxes({12.0, 0.0}, 20.0, 1.5);  // covers all of ellipse 0's axis
   RouteFollower f(r, 3.0);
   NmpcInput in;
   f.Update({15.0, 0.0}, &in);  // inside ellipses 1 and 2
