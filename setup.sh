@@ -12,8 +12,9 @@ cd "$(dirname "${BASH_SOURCE[0]}")"
 packages=(
   g++ make cmake pkg-config ccache
   libeigen3-dev coinor-libipopt-dev
+  libblas-dev liblapack-dev  # ipopt.pc links -llapack -lblas; the -dev package does not pull them
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
-  libgtest-dev
+  libgtest-dev libgmock-dev  # configure reads tests/ in both modes
 )
 missing=()
 for p in "${packages[@]}"; do
