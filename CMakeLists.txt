@@ -22,6 +22,7 @@ pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(ZLIB REQUIRED)
 
 # Our own code is warning-free; third-party headers are included as SYSTEM.
 set(EVACSIM_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
@@ -47,10 +48,14 @@ add_library(evacsim_engine STATIC
   engine/atomic_file.cc
   engine/cone_human.cc
   engine/ellipse_world.cc
+  engine/map_picture.cc
+  engine/png_writer.cc
+  engine/raster.cc
   engine/scene.cc
   engine/trajectory_log.cc
   engine/trial.cc)
 target_link_libraries(evacsim_engine PUBLIC evacsim_guidance yaml-cpp nlohmann_json::nlohmann_json)
+target_link_libraries(evacsim_engine PRIVATE ZLIB::ZLIB)  # PNG output
 target_compile_options(evacsim_engine PRIVATE ${EVACSIM_WARNINGS})
 
 # app: the evacsim command line.

@@ -2,7 +2,10 @@
 evacsim_test_binary(engine_tests integration
   atomic_file_test.cc
   cone_human_test.cc
+  map_picture_test.cc
+  png_writer_test.cc
+  raster_test.cc
   scene_test.cc
   trajectory_log_test.cc
   trial_test.cc)
-target_link_libraries(engine_tests PRIVATE GTest::gmock)
+target_link_libraries(engine_tests PRIVATE GTest::gmock ZLIB::ZLIB)
