@@ -2,7 +2,9 @@
 evacsim_test_binary(engine_tests integration
   atomic_file_test.cc
   cone_human_test.cc
+  map_generators_test.cc
   map_picture_test.cc
+  map_server_test.cc
   png_writer_test.cc
   raster_test.cc
   scene_test.cc
