@@ -14,6 +14,7 @@ packages=(
   libeigen3-dev coinor-libipopt-dev
   libblas-dev liblapack-dev  # ipopt.pc links -llapack -lblas; the -dev package does not pull them
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
+  zlib1g-dev                 # PNG output
   libgtest-dev libgmock-dev  # configure reads tests/ in both modes
 )
 missing=()

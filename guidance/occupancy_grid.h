@@ -12,9 +12,9 @@ namespace evacsim::guidance {
 struct OccupancyGrid {
   enum Cell : std::uint8_t { kFree = 0, kOccupied = 1, kUnknown = 2 };
 
-  int width = 0;            // cells along x
-  int height = 0;           // cells along y
-  double resolution = 0.0;  // metres per cell
+  int width = 0;                                     // cells along x
+  int height = 0;                                    // cells along y
+  double resolution = 0.0;                           // metres per cell
   Eigen::Vector2d origin = Eigen::Vector2d::Zero();  // map-frame position of cell (0, 0)'s corner
   // Row-major from the bottom: cells[y * width + x], y = 0 is the smallest y
   // (the last row of a map_server image, whose row 0 is the top).
