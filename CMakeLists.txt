@@ -56,6 +56,7 @@ add_library(evacsim_engine STATIC
   engine/map_generators.cc
   engine/map_picture.cc
   engine/map_server.cc
+  engine/offline_map_io.cc
   engine/png_writer.cc
   engine/raster.cc
   engine/scene.cc
@@ -69,6 +70,7 @@ target_compile_options(evacsim_engine PRIVATE ${EVACSIM_WARNINGS})
 add_executable(evacsim
   app/main.cc
   app/bench_command.cc
+  app/map_command.cc
   app/run_command.cc)
 target_link_libraries(evacsim PRIVATE evacsim_engine CLI11::CLI11)
 target_compile_options(evacsim PRIVATE ${EVACSIM_WARNINGS})

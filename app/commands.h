@@ -7,5 +7,6 @@ namespace evacsim::app {
 
 void AddRunCommand(CLI::App& app);
 void AddBenchCommand(CLI::App& app);
+void AddMapCommand(CLI::App& app);
 
 }  // namespace evacsim::app

@@ -11,11 +11,13 @@ int main(int argc, char** argv) {
   app.require_subcommand(0, 1);
   app.get_formatter()->column_width(40);
   evacsim::app::AddRunCommand(app);
+  evacsim::app::AddMapCommand(app);
   evacsim::app::AddBenchCommand(app);
   try {
     app.parse(argc, argv);
     if (app.get_subcommands().empty()) {
-      std::fprintf(stderr, "evacsim: a subcommand is required: run, bench (see evacsim --help)\n");
+      std::fprintf(stderr,
+                   "evacsim: a subcommand is required: run, map, bench (see evacsim --help)\n");
       return 2;
     }
   } catch (const CLI::CallForHelp& e) {
