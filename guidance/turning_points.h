@@ -42,4 +42,10 @@ std::vector<TurningPoint> FindTurningPoints(const OccupancyGrid& grid,
 // The paper's P_context weight of a turn type, from p = [quarter, T, cross, other].
 double ContextWeight(TurnType type, const double (&p)[4]);
 
+// The paper's weights (Sec. IV-B), and the radius R within which the guide
+// sums them, which the paper does not give: about a corridor width plus the
+// viewpoint distance, near enough for the turn to hide the UAV (README).
+inline constexpr double kContextWeights[4] = {0.05, 0.10, 0.15, 0.20};
+inline constexpr double kContextRadiusM = 3.0;
+
 }  // namespace evacsim::guidance
