@@ -42,10 +42,7 @@ void RunMap(const MapOptions& o) {
 
   // Everything is computed and checked before the first file is written.
   std::unique_ptr<guidance::RouteQuery> route;
-  if (!o.start.empty() || !o.goal.empty()) {
-    if (o.start.size() != 2 || o.goal.size() != 2) {
-      throw std::runtime_error("--start and --goal go together, each as X Y");
-    }
+  if (!o.start.empty()) {  // CLI11 makes --start and --goal come together, each as X Y
     route = std::make_unique<guidance::RouteQuery>(
         map->Query({o.start[0], o.start[1]}, {o.goal[0], o.goal[1]}));
     if (route->status != guidance::RouteStatus::kOk) {
@@ -95,8 +92,11 @@ void AddMapCommand(CLI::App& app) {
   cmd->add_option("--out", o.out, "Output folder")->capture_default_str();
   cmd->add_option("--radius", o.radius, "UAV radius (m): obstacles are inflated by it")
       ->capture_default_str();
-  cmd->add_option("--start", o.start, "Also plan a route from X Y")->expected(2);
-  cmd->add_option("--goal", o.goal, "... to X Y")->expected(2);
+  CLI::Option* start =
+      cmd->add_option("--start", o.start, "Also plan a route from X Y")->expected(2);
+  CLI::Option* goal = cmd->add_option("--goal", o.goal, "... to X Y")->expected(2);
+  start->needs(goal);
+  goal->needs(start);
   cmd->callback([] { RunMap(o); });
 }
 
