@@ -20,8 +20,8 @@ bool EllipseWorld::IsFree(const Eigen::Vector2d& p) const {
                      [&](const guidance::Ellipse& e) { return e.Contains(p); });
 }
 
-bool EllipseWorld::LineOfSight(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
-                               double step) const {
+bool EllipseWorld::LineOfSight(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const {
+  constexpr double step = 0.05;
   const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / step)));
   for (int i = 0; i <= n; ++i) {
     if (!IsFree(a + (b - a) * (static_cast<double>(i) / n))) return false;

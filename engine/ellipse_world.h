@@ -6,18 +6,19 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include "engine/world.h"
 #include "guidance/ellipse.h"
 
 namespace evacsim::engine {
 
-class EllipseWorld {
+class EllipseWorld : public World {
  public:
   // Throws std::invalid_argument if there is no ellipse or one is malformed.
   explicit EllipseWorld(std::vector<guidance::Ellipse> free_space);
 
-  bool IsFree(const Eigen::Vector2d& p) const;
-  // True when every point of the segment is free, checked every `step` m.
-  bool LineOfSight(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double step = 0.05) const;
+  bool IsFree(const Eigen::Vector2d& p) const override;
+  // True when every point of the segment is free, checked every 5 cm.
+  bool LineOfSight(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const override;
   const std::vector<guidance::Ellipse>& ellipses() const { return free_space_; }
 
  private:

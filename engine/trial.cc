@@ -38,7 +38,7 @@ namespace {
 // free too (where they are free). A point that was only just in sight (the moment sight was lost)
 // would leave the pair at the edge of the occluding corner. With no such
 // point, the last known position itself.
-Eigen::Vector2d RejoinPoint(const EllipseWorld& world, const std::vector<Eigen::Vector2d>& trail,
+Eigen::Vector2d RejoinPoint(const World& world, const std::vector<Eigen::Vector2d>& trail,
                             const Eigen::Vector2d& human) {
   constexpr double kMargin = 0.3;
   for (auto it = trail.rbegin(); it != trail.rend(); ++it) {
@@ -57,9 +57,8 @@ Eigen::Vector2d RejoinPoint(const EllipseWorld& world, const std::vector<Eigen::
 
 }  // namespace
 
-TrialResult RunTrial(const EllipseWorld& world, const guidance::Route& route,
-                     const TrialConfig& config, std::unique_ptr<guidance::NmpcSolver> solver,
-                     const StepObserver& observer) {
+TrialResult RunTrial(const World& world, const guidance::Route& route, const TrialConfig& config,
+                     std::unique_ptr<guidance::NmpcSolver> solver, const StepObserver& observer) {
   config.Validate();
   guidance::Guide guide(config.nmpc, std::move(solver));
   guide.set_warm_start(config.warm_start);
@@ -94,6 +93,7 @@ TrialResult RunTrial(const EllipseWorld& world, const guidance::Route& route,
     }
     // 2. Plan.
     input.initial = uav;
+    if (config.context_at) input.context_sum = config.context_at(uav.head<2>());
     input.human = last_seen.position;
     input.human_yaw = last_seen.yaw;
     input.human_lost = !step.uav_sees_human;
@@ -113,7 +113,7 @@ TrialResult RunTrial(const EllipseWorld& world, const guidance::Route& route,
     step.human = human.pose();
     step.uav = uav;
     step.visible = human.saw_agent();
-    step.collision = !world.IsFree(uav.head<2>());
+    step.collision = world.UavCollides(uav.head<2>());
     visible_steps += step.visible ? 1 : 0;
     result.collisions += step.collision ? 1 : 0;
     result.steps.push_back(step);

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "engine/cone_human.h"
-#include "engine/ellipse_world.h"
+#include "engine/world.h"
 #include "guidance/guide.h"
 #include "guidance/route_follower.h"
 
@@ -19,7 +19,10 @@ namespace evacsim::engine {
 struct TrialConfig {
   guidance::NmpcParams nmpc;
   double lookahead_m = 3.0;  // sequential goal distance (RouteFollower)
-  double context_sum = 0.0;  // sum of P_context in range (turning points come with the map)
+  double context_sum = 0.0;  // sum of P_context in range, when context_at is not set
+  // The sum of P_context of the turning points within R of a UAV position
+  // (guidance::OfflineMap::ContextSum), evaluated every step; unset: context_sum.
+  std::function<double(const Eigen::Vector2d&)> context_at;
   ConeHumanParams human;
   Pose2 human_start;
   guidance::unicycle::State uav_start = guidance::unicycle::State::Zero();
@@ -59,8 +62,8 @@ struct TrialResult {
 // Called after each step with the guide that planned it (for benchmarks).
 using StepObserver = std::function<void(const guidance::Guide&, const TrialStep&)>;
 
-TrialResult RunTrial(const EllipseWorld& world, const guidance::Route& route,
-                     const TrialConfig& config, std::unique_ptr<guidance::NmpcSolver> solver,
+TrialResult RunTrial(const World& world, const guidance::Route& route, const TrialConfig& config,
+                     std::unique_ptr<guidance::NmpcSolver> solver,
                      const StepObserver& observer = {});
 
 double Median(std::vector<double> values);
