@@ -1,37 +1,33 @@
 #include "guidance/ellipse_overlap.h"
 
 #include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
 
 namespace evacsim::guidance {
 
 Overlap TestOverlap(const Ellipse& a, const Ellipse& b) {
-  const Eigen::Vector2d v = b.center - a.center;
-  const Eigen::Matrix2d ai = a.shape.inverse(), bi = b.shape.inverse();
-  // K is convex in s (GH, Theorem 2); golden-section search on (0, 1).
-  auto k = [&](double s) {
-    const Eigen::Matrix2d m = ai / (1.0 - s) + bi / s;
-    return 1.0 - v.dot(m.inverse() * v);
+  // For s in [0, 1], x(s) minimises (1 - s) level_a + s level_b, and by
+  // duality min_x max(level_a, level_b) = max_s of that minimum = 1 - min_s
+  // K(s). At the optimum the two levels are equal: level_b(x(s)) -
+  // level_a(x(s)) falls from >= 0 at s = 0 (x = a's centre) to <= 0 at s = 1,
+  // so bisection on its sign finds s* to machine precision. (Minimising the
+  // flat K directly pins s to about 1e-8 only.)
+  auto point = [&](double t) -> Eigen::Vector2d {
+    const Eigen::Matrix2d w = (1.0 - t) * a.shape + t * b.shape;
+    return w.inverse() * ((1.0 - t) * a.shape * a.center + t * b.shape * b.center);
   };
-  const double phi = 0.5 * (std::sqrt(5.0) - 1.0);
-  double lo = 1e-9, hi = 1.0 - 1e-9;
-  double x1 = hi - phi * (hi - lo), x2 = lo + phi * (hi - lo);
-  double k1 = k(x1), k2 = k(x2);
-  for (int i = 0; i < 60 && hi - lo > 1e-10; ++i) {
-    if (k1 < k2) {
-      hi = x2, x2 = x1, k2 = k1;
-      x1 = hi - phi * (hi - lo), k1 = k(x1);
-    } else {
-      lo = x1, x1 = x2, k1 = k2;
-      x2 = lo + phi * (hi - lo), k2 = k(x2);
-    }
+  double lo = 0.0, hi = 1.0;
+  for (int i = 0; i < 100 && hi - lo > 1e-16; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    const Eigen::Vector2d x = point(mid);
+    (b.Level(x) > a.Level(x) ? lo : hi) = mid;
   }
   Overlap out;
   out.s = 0.5 * (lo + hi);
-  out.depth = k(out.s);
+  out.point = point(out.s);
+  out.depth = 1.0 - std::max(a.Level(out.point), b.Level(out.point));
   out.overlaps = out.depth >= 0.0;
-  const Eigen::Matrix2d w = (1.0 - out.s) * a.shape + out.s * b.shape;
-  out.point = w.inverse() * ((1.0 - out.s) * a.shape * a.center + out.s * b.shape * b.center);
   return out;
 }
 

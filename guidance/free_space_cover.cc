@@ -12,8 +12,11 @@ constexpr int kHeadings = 16;
 constexpr double kMinorFractions[] = {0.98, 0.85, 0.7, 0.55, 0.4};
 constexpr double kShrink = 0.98;  // keeps blocked centres strictly outside
 
-// Blocked cells that touch free space, in buckets of a coarse grid so that
-// the points near a seed are found without a scan of the map.
+// The corners of the blocked cells that touch free space, and of the cells
+// just outside the map, in buckets of a coarse grid so that the points near
+// a seed are found without a scan of the map. Corners rather than centres:
+// an ellipse clear of every corner contains no part of a blocked cell's edge,
+// so a route leg inside it cannot clip a cell.
 class BoundaryIndex {
  public:
   BoundaryIndex(const OccupancyGrid& g, const std::vector<bool>& blocked, int bucket_cells)
@@ -31,13 +34,18 @@ class BoundaryIndex {
             touches = g.InBounds(nx, ny) && !blocked[size_t(ny) * g.width + nx];
           }
         }
-        if (touches) buckets_[size_t(y / bucket_) * bw_ + x / bucket_].push_back({x, y});
+        if (!touches) continue;
+        for (double cy : {y - 0.5, y + 0.5}) {
+          for (double cx : {x - 0.5, x + 0.5}) Add(g, {cx, cy});
+        }
       }
     }
+    for (int x = 0; x <= g.width; ++x) Add(g, {x - 0.5, -0.5}), Add(g, {x - 0.5, g.height - 0.5});
+    for (int y = 0; y <= g.height; ++y) Add(g, {-0.5, y - 0.5}), Add(g, {g.width - 0.5, y - 0.5});
   }
 
-  // Appends the points within `radius` cells (by bucket) of (cx, cy).
-  void Near(int cx, int cy, int radius, std::vector<Eigen::Vector2i>* out) const {
+  // The points in the buckets within `radius` cells of (cx, cy).
+  void Near(int cx, int cy, int radius, std::vector<Eigen::Vector2d>* out) const {
     out->clear();
     const int r = radius / bucket_ + 1;
     const int bx = cx / bucket_, by = cy / bucket_;
@@ -50,14 +58,20 @@ class BoundaryIndex {
   }
 
  private:
+  void Add(const OccupancyGrid& g, const Eigen::Vector2d& p) {
+    const int bx = std::clamp(int(std::floor(p.x())), 0, g.width - 1) / bucket_;
+    const int by = std::clamp(int(std::floor(p.y())), 0, g.height - 1) / bucket_;
+    buckets_[size_t(by) * bw_ + bx].push_back(p);
+  }
+
   int bucket_, bw_, bh_;
-  std::vector<std::vector<Eigen::Vector2i>> buckets_;
+  std::vector<std::vector<Eigen::Vector2d>> buckets_;
 };
 
 // The largest-area ellipse centred at c (cell units) with minor axis <= r
-// that keeps every point outside.
+// that keeps every point outside; r is at most the distance to the nearest.
 Ellipse GrowEllipse(const Eigen::Vector2d& c, double r, double a_cap,
-                    const std::vector<Eigen::Vector2i>& points) {
+                    const std::vector<Eigen::Vector2d>& points) {
   double best_area = -1.0, best_a = r, best_b = r, best_t = 0.0;
   for (int h = 0; h < kHeadings; ++h) {
     const double t = M_PI * h / kHeadings;
@@ -65,7 +79,7 @@ Ellipse GrowEllipse(const Eigen::Vector2d& c, double r, double a_cap,
     for (double frac : kMinorFractions) {
       const double b = frac * r;
       double a2 = a_cap * a_cap;
-      for (const Eigen::Vector2i& q : points) {
+      for (const Eigen::Vector2d& q : points) {
         const double dx = q.x() - c.x(), dy = q.y() - c.y();
         const double v = -st * dx + ct * dy;
         if (std::abs(v) >= b) continue;
@@ -79,19 +93,18 @@ Ellipse GrowEllipse(const Eigen::Vector2d& c, double r, double a_cap,
   return EllipseFromAxes(c, kShrink * best_a, kShrink * best_b, best_t);
 }
 
-// Calls visit(i) for each cell whose centre (in cell units) is inside e,
-// stopping and returning false as soon as visit does.
+// Calls visit(x, y) for each cell whose centre (in cell units) is inside e,
+// those beyond the map included, stopping and returning false as soon as
+// visit does.
 template <typename Visit>
-bool ForEachCellInside(const OccupancyGrid& g, const Ellipse& e, Visit visit) {
+bool ForEachCellInside(const Ellipse& e, Visit visit) {
   const Eigen::Matrix2d inv = e.shape.inverse();
   const double ext_x = std::sqrt(inv(0, 0)), ext_y = std::sqrt(inv(1, 1));
-  const int x0 = std::max(0, int(std::floor(e.center.x() - ext_x)));
-  const int x1 = std::min(g.width - 1, int(std::ceil(e.center.x() + ext_x)));
-  const int y0 = std::max(0, int(std::floor(e.center.y() - ext_y)));
-  const int y1 = std::min(g.height - 1, int(std::ceil(e.center.y() + ext_y)));
-  for (int y = y0; y <= y1; ++y) {
-    for (int x = x0; x <= x1; ++x) {
-      if (e.Level(Eigen::Vector2d(x, y)) <= 1.0 && !visit(size_t(y) * g.width + x)) return false;
+  for (int y = int(std::floor(e.center.y() - ext_y)); y <= int(std::ceil(e.center.y() + ext_y));
+       ++y) {
+    for (int x = int(std::floor(e.center.x() - ext_x)); x <= int(std::ceil(e.center.x() + ext_x));
+         ++x) {
+      if (e.Level(Eigen::Vector2d(x, y)) <= 1.0 && !visit(x, y)) return false;
     }
   }
   return true;
@@ -117,23 +130,28 @@ Cover CoverFreeSpace(const OccupancyGrid& g, const std::vector<bool>& blocked,
   Cover cover;
   cover.owner.assign(n, -1);
   size_t covered = 0;
-  std::vector<Eigen::Vector2i> near;
+  std::vector<Eigen::Vector2d> near;
   std::vector<Ellipse> cell_ellipses;  // in cell units, centred on cell indices
   for (int seed : order) {
     if (cover.owner[seed] >= 0) continue;
     if (covered >= params.coverage_goal * free_cells) break;
     const int sx = seed % g.width, sy = seed / g.width;
-    const double r = clearance[seed];
+    // The nearest corner is at least r - sqrt(2)/2 from the centre.
+    const double r = clearance[seed] - M_SQRT1_2;
     boundary.Near(sx, sy, int(std::ceil(a_cap)) + 1, &near);
     Ellipse e = GrowEllipse(Eigen::Vector2d(sx, sy), r, a_cap, near);
-    // Only blocked cells that touch free space were tested. A blocked centre
-    // deeper inside can still fall within a fraction of a cell of the
-    // boundary; such an ellipse is shrunk until none is inside.
-    while (!ForEachCellInside(g, e, [&](size_t i) { return !blocked[i]; })) {
+    // Only the corners of blocked cells that touch free space were tested.
+    // A thin ellipse can still slip between two of them into a blocked
+    // region; it is shrunk until no blocked centre is inside.
+    // The outside of the map counts as blocked: a needle-thin ellipse can slip
+    // between the corner points there, with nothing beyond to stop it.
+    while (!ForEachCellInside(
+        e, [&](int x, int y) { return g.InBounds(x, y) && !blocked[size_t(y) * g.width + x]; })) {
       e.shape /= 0.9 * 0.9;
     }
     const int index = int(cell_ellipses.size());
-    ForEachCellInside(g, e, [&](size_t i) {
+    ForEachCellInside(e, [&](int x, int y) {
+      const size_t i = size_t(y) * g.width + x;
       if (cover.owner[i] < 0) {
         cover.owner[i] = index;
         ++covered;

@@ -4,10 +4,11 @@
 // Why this method: IRIS needs a semidefinite program per ellipse, and we have
 // neither an SDP solver in Debian's set nor the time budget (2 s per map).
 // Growing on the distance transform is exact about the one invariant that
-// matters (no blocked cell centre inside), deterministic, and fast: each seed
-// is the uncovered cell of largest clearance r, and the ellipse centred there
-// is the one of largest area over 16 headings and 5 minor axes b <= r, whose
-// major axis is the largest that keeps every blocked cell centre outside. In
+// matters (no part of a blocked cell inside), deterministic, and fast: each
+// seed is the uncovered cell of largest clearance r, and the ellipse centred
+// there is the one of largest area over 16 headings and 5 minor axes b below
+// r, whose major axis is the largest that keeps every corner of a blocked
+// cell, and the outside of the map, outside. In
 // corridors this gives long ellipses along the corridor; in rooms, discs
 // with elongated ellipses filling the corners.
 #pragma once

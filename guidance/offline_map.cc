@@ -87,12 +87,37 @@ OfflineMap::OfflineMap(const OccupancyGrid& grid, const OfflineMapParams& params
     }
   }
 
+  // The 4-connected free regions, so that a query never joins an end to an
+  // ellipse it cannot reach (a sealed pocket too small for an ellipse).
+  free_component_.assign(n, -1);
+  std::vector<size_t> stack;
+  for (size_t seed = 0, label = 0; seed < n; ++seed) {
+    if (blocked_[seed] || free_component_[seed] >= 0) continue;
+    free_component_[seed] = int(label);
+    stack.assign(1, seed);
+    while (!stack.empty()) {
+      const size_t i = stack.back();
+      stack.pop_back();
+      const int x = int(i % w), y = int(i / w);
+      const int nx[4] = {x + 1, x - 1, x, x}, ny[4] = {y, y, y + 1, y - 1};
+      for (int k = 0; k < 4; ++k) {
+        if (!grid_.InBounds(nx[k], ny[k])) continue;
+        const size_t j = size_t(ny[k]) * w + nx[k];
+        if (!blocked_[j] && free_component_[j] < 0)
+          free_component_[j] = int(label), stack.push_back(j);
+      }
+    }
+    ++label;
+  }
+
   // 2. Free space as ellipses.
   Cover cover = CoverFreeSpace(grid_, blocked_, clearance_, params_.cover);
   ellipses_ = std::move(cover.ellipses);
   owner_ = std::move(cover.owner);
   coverage_ = cover.coverage;
   for (const Ellipse& e : ellipses_) {
+    const Eigen::Vector2i c = grid_.CellOf(e.center);
+    ellipse_component_.push_back(free_component_[size_t(c.y()) * w + c.x()]);
     reach_.push_back(
         1.0 /
         std::sqrt(
@@ -119,10 +144,46 @@ OfflineMap::OfflineMap(const OccupancyGrid& grid, const OfflineMapParams& params
       pairs.push_back({o.point, i, j, o.depth});
     }
   }
+  // Repair: two 4-adjacent covered cells whose ellipses are apart in the
+  // overlap graph get a small ellipse spanning both cells. It lies inside
+  // their two free squares and holds both centres, so it joins the two.
+  auto add_overlaps = [&](int i) {
+    for (int j = 0; j < i; ++j) {
+      if ((ellipses_[i].center - ellipses_[j].center).norm() > reach_[i] + reach_[j]) continue;
+      const Overlap o = TestOverlap(ellipses_[j], ellipses_[i]);
+      if (!o.overlaps) continue;
+      parent[Find(parent, i)] = Find(parent, j);
+      pairs.push_back({o.point, j, i, o.depth});
+    }
+  };
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const int p = owner_[size_t(y) * w + x];
+      if (p < 0) continue;
+      for (const auto& [dx, dy] : {std::pair{1, 0}, std::pair{0, 1}}) {
+        if (!grid_.InBounds(x + dx, y + dy)) continue;
+        const int q = owner_[size_t(y + dy) * w + x + dx];
+        if (q < 0 || Find(parent, p) == Find(parent, q)) continue;
+        const Eigen::Vector2d a = grid_.CellCenter(x, y), b = grid_.CellCenter(x + dx, y + dy);
+        ellipses_.push_back(EllipseFromAxes(0.5 * (a + b), 0.6 * grid_.resolution,
+                                            0.3 * grid_.resolution, dy ? M_PI / 2 : 0.0));
+        reach_.push_back(0.6 * grid_.resolution);
+        ellipse_component_.push_back(free_component_[size_t(y) * w + x]);
+        parent.push_back(int(parent.size()));
+        add_overlaps(int(ellipses_.size()) - 1);
+      }
+    }
+  }
+  const int m_all = int(ellipses_.size());
+  neighbours_.assign(m_all, {});
+  for (const RouteNode& pair : pairs) {
+    neighbours_[pair.ellipse_a].push_back({pair.ellipse_b, pair.position});
+    neighbours_[pair.ellipse_b].push_back({pair.ellipse_a, pair.position});
+  }
   std::stable_sort(pairs.begin(), pairs.end(),
                    [](const RouteNode& a, const RouteNode& b) { return a.depth > b.depth; });
-  std::vector<std::vector<int>> members(m);  // kept nodes inside each ellipse
-  std::vector<int> joined(m);                // union-find over the kept nodes
+  std::vector<std::vector<int>> members(m_all);  // kept nodes inside each ellipse
+  std::vector<int> joined(m_all);                // union-find over the kept nodes
   std::iota(joined.begin(), joined.end(), 0);
   auto keep = [&](const RouteNode& pair) {
     const int k = int(nodes_.size());
@@ -149,9 +210,9 @@ OfflineMap::OfflineMap(const OccupancyGrid& grid, const OfflineMapParams& params
   for (const RouteNode& pair : pairs) {
     if (!served(pair) && pair.depth >= params_.extra_node_depth) keep(pair);
   }
-  component_.resize(m);
-  std::vector<int> label(m, -1);
-  for (int i = 0; i < m; ++i) {
+  component_.resize(m_all);
+  std::vector<int> label(m_all, -1);
+  for (int i = 0; i < m_all; ++i) {
     int& l = label[Find(parent, i)];
     if (l < 0) l = components_++;
     component_[i] = l;
@@ -164,7 +225,7 @@ OfflineMap::OfflineMap(const OccupancyGrid& grid, const OfflineMapParams& params
   dist_.assign(size_t(v) * v, std::numeric_limits<float>::infinity());
   for (int k = 0; k < v; ++k) dist_[size_t(k) * v + k] = 0.0f;
   adjacency_.assign(v, {});
-  for (int e = 0; e < m; ++e) {
+  for (int e = 0; e < m_all; ++e) {
     const std::vector<int>& mem = members[e];
     for (size_t a = 0; a < mem.size(); ++a) {
       for (size_t b = a + 1; b < mem.size(); ++b) {
@@ -228,25 +289,32 @@ RouteQuery OfflineMap::Query(const Eigen::Vector2d& start, const Eigen::Vector2d
   RouteQuery q;
   if ((q.status = CheckEnd(start, true, &q.message)) != RouteStatus::kOk) return q;
   if ((q.status = CheckEnd(goal, false, &q.message)) != RouteStatus::kOk) return q;
-  // A free cell in a thin sliver along a wall may lie in no ellipse: it is
-  // then joined through the ellipse it is nearest to inside (lowest level).
-  auto holders = [&](const Eigen::Vector2d& p) {
-    std::vector<int> h = EllipsesHolding(p);
-    if (h.empty() && !ellipses_.empty()) {
-      int best = 0;
-      for (int e = 1; e < int(ellipses_.size()); ++e) {
-        if (ellipses_[e].Level(p) < ellipses_[best].Level(p)) best = e;
-      }
-      h.push_back(best);
-    }
-    return h;
-  };
-  const std::vector<int> s_holders = holders(start), g_holders = holders(goal);
   q.status = RouteStatus::kUnreachable;
   std::ostringstream unreachable;
   unreachable << "goal (" << goal.x() << ", " << goal.y() << ") cannot be reached from start ("
               << start.x() << ", " << start.y() << ")";
   q.message = unreachable.str();
+  auto region = [&](const Eigen::Vector2d& p) {
+    const Eigen::Vector2i c = grid_.CellOf(p);
+    return free_component_[size_t(c.y()) * grid_.width + c.x()];
+  };
+  if (region(start) != region(goal)) return q;
+  // A free cell in a thin sliver along a wall may lie in no ellipse: it is
+  // then joined through the ellipse of its own free region it is nearest to
+  // inside (lowest level).
+  auto holders = [&](const Eigen::Vector2d& p) {
+    std::vector<int> h = EllipsesHolding(p);
+    if (!h.empty()) return h;
+    int best = -1;
+    for (int e = 0; e < int(ellipses_.size()); ++e) {
+      if (ellipse_component_[e] != region(p)) continue;
+      if (best < 0 || ellipses_[e].Level(p) < ellipses_[best].Level(p)) best = e;
+    }
+    if (best >= 0) h.push_back(best);
+    return h;
+  };
+  const std::vector<int> s_holders = holders(start), g_holders = holders(goal);
+  if (s_holders.empty() || g_holders.empty()) return q;
   for (int e : s_holders) {
     if (std::find(g_holders.begin(), g_holders.end(), e) != g_holders.end()) {
       q.status = RouteStatus::kOk;
@@ -258,35 +326,90 @@ RouteQuery OfflineMap::Query(const Eigen::Vector2d& start, const Eigen::Vector2d
     }
   }
   const int v = int(nodes_.size());
-  // The nodes each end can reach directly, with the ellipse that holds both.
-  auto direct = [&](const std::vector<int>& hs) {
-    std::vector<std::pair<int, int>> out;  // (node, ellipse)
+  // The nodes each end can reach: those inside an ellipse holding it, and
+  // those inside a neighbour of such an ellipse, through the pair's deepest
+  // point. The graph keeps no node for most shallow pairs, and without the
+  // second kind a query between neighbouring ellipses could detour to a
+  // distant node.
+  struct Entry {
+    int node;
+    double cost;   // from the end to the node
+    int ellipse;   // the leg's ellipse at the end
+    int via = -1;  // the neighbour, if through one
+    Eigen::Vector2d via_point = Eigen::Vector2d::Zero();
+  };
+  auto entries = [&](const Eigen::Vector2d& p, const std::vector<int>& hs) {
+    std::vector<Entry> best_of(v, Entry{-1, std::numeric_limits<double>::infinity(), -1});
     for (int e : hs) {
       for (int k = 0; k < v; ++k) {
-        if (ellipses_[e].Contains(nodes_[k].position)) out.push_back({k, e});
+        const double c = (nodes_[k].position - p).norm();
+        if (c < best_of[k].cost && ellipses_[e].Contains(nodes_[k].position))
+          best_of[k] = {k, c, e};
       }
+      for (const auto& [n, point] : neighbours_[e]) {
+        const double to_point = (point - p).norm();
+        for (int k = 0; k < v; ++k) {
+          const double c = to_point + (nodes_[k].position - point).norm();
+          if (c < best_of[k].cost && ellipses_[n].Contains(nodes_[k].position)) {
+            best_of[k] = {k, c, e, n, point};
+          }
+        }
+      }
+    }
+    std::vector<Entry> out;
+    for (const Entry& en : best_of) {
+      if (en.node >= 0) out.push_back(en);
     }
     return out;
   };
-  const auto from_start = direct(s_holders), to_goal = direct(g_holders);
+  const std::vector<Entry> from_start = entries(start, s_holders),
+                           to_goal = entries(goal, g_holders);
   double best = std::numeric_limits<double>::infinity();
-  int bu = -1, bw = -1, eu = -1, ew = -1;
-  for (const auto& [u, e1] : from_start) {
-    const double su = (nodes_[u].position - start).norm();
-    for (const auto& [w, e2] : to_goal) {
-      const float d = dist_[size_t(u) * v + w];
+  const Entry* bs = nullptr;
+  const Entry* bg = nullptr;
+  for (const Entry& es : from_start) {
+    for (const Entry& eg : to_goal) {
+      const float d = dist_[size_t(es.node) * v + eg.node];
       if (std::isinf(d)) continue;
-      const double total = su + d + (goal - nodes_[w].position).norm();
-      if (total < best) best = total, bu = u, bw = w, eu = e1, ew = e2;
+      const double total = es.cost + d + eg.cost;
+      if (total < best) best = total, bs = &es, bg = &eg;
     }
+  }
+  const int bu = bs ? bs->node : -1, bw = bg ? bg->node : -1;
+  // Two legs through the deepest common point of an ellipse holding the
+  // start and one holding the goal, if they overlap: the graph keeps no node
+  // for most shallow pairs, and without this a query between neighbouring
+  // ellipses could detour to a distant node.
+  int direct_a = -1, direct_b = -1;
+  Eigen::Vector2d direct_point;
+  for (int e1 : s_holders) {
+    for (int e2 : g_holders) {
+      const Overlap o = TestOverlap(ellipses_[e1], ellipses_[e2]);
+      if (!o.overlaps) continue;
+      const double total = (o.point - start).norm() + (goal - o.point).norm();
+      if (total < best) best = total, direct_a = e1, direct_b = e2, direct_point = o.point;
+    }
+  }
+  if (direct_a >= 0) {
+    q.status = RouteStatus::kOk;
+    q.message.clear();
+    q.route.ellipses = {ellipses_[direct_a], ellipses_[direct_b]};
+    q.route.waypoints = {direct_point, goal};
+    q.length_m = best;
+    return q;
   }
   if (bu < 0) return q;
 
   // Legs: start -> u -> ... -> w -> goal, each inside one ellipse that holds
   // both of its ends; waypoint i ends leg i. The next hop toward w is the
   // neighbour on a shortest path, found by the edge that is tight.
-  std::vector<int> leg_ellipse = {eu};
-  std::vector<Eigen::Vector2d> waypoint = {nodes_[bu].position};
+  std::vector<int> leg_ellipse = {bs->ellipse};
+  std::vector<Eigen::Vector2d> waypoint;
+  if (bs->via >= 0) {
+    waypoint.push_back(bs->via_point);
+    leg_ellipse.push_back(bs->via);
+  }
+  waypoint.push_back(nodes_[bu].position);
   for (int at = bu; at != bw;) {
     const float remaining = dist_[size_t(at) * v + bw];
     int hop = -1, hop_edge = -1;
@@ -301,7 +424,11 @@ RouteQuery OfflineMap::Query(const Eigen::Vector2d& start, const Eigen::Vector2d
     waypoint.push_back(nodes_[hop].position);
     at = hop;
   }
-  leg_ellipse.push_back(ew);
+  if (bg->via >= 0) {
+    leg_ellipse.push_back(bg->via);
+    waypoint.push_back(bg->via_point);
+  }
+  leg_ellipse.push_back(bg->ellipse);
   waypoint.push_back(goal);
   for (size_t k = 0; k < leg_ellipse.size(); ++k) {
     // Consecutive legs in the same ellipse are one leg.

@@ -20,8 +20,10 @@ struct OfflineMapParams {
   double uav_radius_m = 0.25;  // obstacles are inflated by this first
   CoverParams cover;
   // Overlaps at least this deep (Gilitschenski-Hanebeck K, 0..1) get a node
-  // of their own beyond the spanning forest, for shorter routes.
-  double extra_node_depth = 0.6;
+  // of their own beyond the spanning forest, for shorter routes. Lower is
+  // shorter routes and a slower build (Floyd-Warshall is cubic in the nodes):
+  // on depot 0.3 gives 2 370 nodes and 2.1 s, 0.5 gives 1 791 and 1.3 s.
+  double extra_node_depth = 0.5;
   TurnParams turns;
 
   void Validate() const;  // throws std::invalid_argument naming the field
@@ -104,12 +106,16 @@ class OfflineMap {
   std::vector<Ellipse> ellipses_;
   std::vector<double> reach_;  // semi-major axis of each ellipse, for pruning
   std::vector<int> owner_;
+  std::vector<int> free_component_;     // per cell: 4-connected free region, -1 if blocked
+  std::vector<int> ellipse_component_;  // the free region of each ellipse's centre
   double coverage_ = 0.0;
   std::vector<RouteNode> nodes_;
   std::vector<std::vector<int>> node_ellipses_;  // every ellipse holding each node
   std::vector<RouteEdge> edges_;
   std::vector<float> dist_;                  // V x V shortest path lengths
   std::vector<std::vector<int>> adjacency_;  // edge indices at each node
+  // Every overlapping ellipse of each ellipse, with the pair's deepest point.
+  std::vector<std::vector<std::pair<int, Eigen::Vector2d>>> neighbours_;
   std::vector<int> component_;
   int components_ = 0;
   std::vector<TurningPoint> turns_;

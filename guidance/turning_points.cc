@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 namespace evacsim::guidance {
@@ -270,7 +271,12 @@ std::vector<TurningPoint> FindTurningPoints(const OccupancyGrid& g,
   std::vector<int> internal(nodes.size(), 0);
   for (Branch& br : branches) {
     if (!br.alive || degree[br.a] < 3 || degree[br.b] < 3) continue;
-    const double reach = node_clearance_m(nodes[br.a]) + node_clearance_m(nodes[br.b]);
+    // The corridor width along the branch: a crossing's junction pixels sit
+    // where the clearance peaks (about sqrt(2) times the half width), which
+    // would merge neighbouring crossings of a grid of corridors.
+    double narrowest = std::numeric_limits<double>::infinity();
+    for (size_t i : br.pixels) narrowest = std::min(narrowest, clearance[i]);
+    const double reach = br.pixels.empty() ? 0.0 : 2.0 * narrowest * g.resolution;
     if (length_m(br) < std::max(params.min_spur_m, reach)) {
       const int ra = Find(parent, br.a), rb = Find(parent, br.b);
       br.alive = false;
