@@ -239,6 +239,7 @@ OfflineMap::OfflineMap(const OccupancyGrid& grid, const OfflineMapParams& params
       }
     }
   }
+  members_ = std::move(members);
   for (int k = 0; k < v; ++k) {
     const float* dk = &dist_[size_t(k) * v];
     for (int i = 0; i < v; ++i) {
@@ -341,18 +342,15 @@ RouteQuery OfflineMap::Query(const Eigen::Vector2d& start, const Eigen::Vector2d
   auto entries = [&](const Eigen::Vector2d& p, const std::vector<int>& hs) {
     std::vector<Entry> best_of(v, Entry{-1, std::numeric_limits<double>::infinity(), -1});
     for (int e : hs) {
-      for (int k = 0; k < v; ++k) {
+      for (int k : members_[e]) {
         const double c = (nodes_[k].position - p).norm();
-        if (c < best_of[k].cost && ellipses_[e].Contains(nodes_[k].position))
-          best_of[k] = {k, c, e};
+        if (c < best_of[k].cost) best_of[k] = {k, c, e};
       }
       for (const auto& [n, point] : neighbours_[e]) {
         const double to_point = (point - p).norm();
-        for (int k = 0; k < v; ++k) {
+        for (int k : members_[n]) {
           const double c = to_point + (nodes_[k].position - point).norm();
-          if (c < best_of[k].cost && ellipses_[n].Contains(nodes_[k].position)) {
-            best_of[k] = {k, c, e, n, point};
-          }
+          if (c < best_of[k].cost) best_of[k] = {k, c, e, n, point};
         }
       }
     }

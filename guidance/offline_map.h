@@ -114,6 +114,7 @@ class OfflineMap {
   std::vector<RouteEdge> edges_;
   std::vector<float> dist_;                  // V x V shortest path lengths
   std::vector<std::vector<int>> adjacency_;  // edge indices at each node
+  std::vector<std::vector<int>> members_;    // the nodes inside each ellipse
   // Every overlapping ellipse of each ellipse, with the pair's deepest point.
   std::vector<std::vector<std::pair<int, Eigen::Vector2d>>> neighbours_;
   std::vector<int> component_;
