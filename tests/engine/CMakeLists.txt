@@ -2,6 +2,7 @@
 evacsim_test_binary(engine_tests integration
   atomic_file_test.cc
   cone_human_test.cc
+  grid_world_test.cc
   map_generators_test.cc
   map_picture_test.cc
   map_server_test.cc
