@@ -14,68 +14,20 @@
 #include <string>
 #include <vector>
 
+#include "tests/app/run_evacsim.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
 
-class TempDir {
- public:
-  TempDir() {
-    std::string pattern = (fs::temp_directory_path() / "evacsim_cli_XXXXXX").string();
-    if (::mkdtemp(pattern.data()) == nullptr) ADD_FAILURE() << "mkdtemp failed";
-    path_ = pattern;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  fs::path operator/(const std::string& name) const { return path_ / name; }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
-
-std::string ReadText(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
-
-std::vector<std::string> Lines(const std::string& text) {
-  std::vector<std::string> lines;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) lines.push_back(line);
-  return lines;
-}
-
-std::string Quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-struct Output {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-// Runs `evacsim ARGS` in the source folder (where scenes/ is).
-Output Evacsim(const std::string& args) {
-  const TempDir capture;
-  const std::string command = "cd " + Quote(EVACSIM_SOURCE_DIR) + " && " + Quote(EVACSIM_BINARY) +
-                              " " + args + " >" + Quote((capture / "out").string()) + " 2>" +
-                              Quote((capture / "err").string());
-  const int status = std::system(command.c_str());
-  Output o;
-  o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  o.out = ReadText(capture / "out");
-  o.err = ReadText(capture / "err");
-  return o;
-}
+using evacsim::testing::Evacsim;
+using evacsim::testing::Lines;
+using evacsim::testing::Output;
+using evacsim::testing::Quote;
+using evacsim::testing::ReadText;
+using evacsim::testing::TempDir;
 
 TEST(Cli, HelpPrintsUsageAndExitsZero) {
   const Output o = Evacsim("--help");

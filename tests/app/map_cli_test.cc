@@ -23,36 +23,21 @@
 #include <utility>
 #include <vector>
 
+#include "tests/app/run_evacsim.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
 
-class TempDir {
- public:
-  TempDir() {
-    std::string pattern = (fs::temp_directory_path() / "evacsim_map_cli_XXXXXX").string();
-    if (::mkdtemp(pattern.data()) == nullptr) ADD_FAILURE() << "mkdtemp failed";
-    path_ = pattern;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  fs::path operator/(const std::string& name) const { return path_ / name; }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
-
-std::string ReadText(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
+using evacsim::testing::Evacsim;
+using evacsim::testing::Lines;
+using evacsim::testing::ListDir;
+using evacsim::testing::Output;
+using evacsim::testing::Quote;
+using evacsim::testing::ReadText;
+using evacsim::testing::TempDir;
 
 void WriteText(const fs::path& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary);
@@ -60,21 +45,8 @@ void WriteText(const fs::path& path, const std::string& text) {
   ASSERT_TRUE(out.good()) << path;
 }
 
-std::vector<std::string> Lines(const std::string& text) {
-  std::vector<std::string> lines;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) lines.push_back(line);
-  return lines;
-}
-
-std::string Quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
 std::string Quote(const fs::path& p) {
-  return Quote(p.string());
+  return evacsim::testing::Quote(p.string());
 }
 
 // A coordinate as a command-line word that reads back as the same double.
@@ -82,32 +54,6 @@ std::string Number(double v) {
   char buf[40];
   std::snprintf(buf, sizeof buf, "%.17g", v);
   return buf;
-}
-
-struct Output {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-// Runs `evacsim ARGS` in the source folder.
-Output Evacsim(const std::string& args) {
-  const TempDir capture;
-  const std::string command = "cd " + Quote(std::string(EVACSIM_SOURCE_DIR)) + " && " +
-                              Quote(std::string(EVACSIM_BINARY)) + " " + args + " >" +
-                              Quote(capture / "out") + " 2>" + Quote(capture / "err");
-  const int status = std::system(command.c_str());
-  Output o;
-  o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  o.out = ReadText(capture / "out");
-  o.err = ReadText(capture / "err");
-  return o;
-}
-
-std::vector<std::string> Names(const fs::path& dir) {
-  std::vector<std::string> names;
-  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
-  std::sort(names.begin(), names.end());
-  return names;
 }
 
 const fs::path& DepotYaml() {
@@ -290,7 +236,7 @@ TEST(MapCli, DepotWritesTheFourFilesInTheIssueFormats) {
   const Output o = Evacsim("map " + Quote(DepotYaml()) + " --out " + Quote(dir));
   ASSERT_EQ(o.exit_code, 0) << o.err;
   // The four files and nothing else: no temporaries, no write probe.
-  EXPECT_EQ(Names(dir),
+  EXPECT_EQ(ListDir(dir),
             (std::vector<std::string>{"ellipses.json", "graph.json", "map.png", "turns.json"}));
 
   // ellipses.json
@@ -426,7 +372,7 @@ TEST(MapCli, DepotRouteEndsAtTheGoal) {
       Evacsim("map " + Quote(DepotYaml()) + " --out " + Quote(dir) + " --start " + Number(start.x) +
               " " + Number(start.y) + " --goal " + Number(goal.x) + " " + Number(goal.y));
   ASSERT_EQ(o.exit_code, 0) << o.err;
-  EXPECT_EQ(Names(dir),
+  EXPECT_EQ(ListDir(dir),
             (std::vector<std::string>{"ellipses.json", "graph.json", "map.png", "turns.json"}));
   const nlohmann::json graph = nlohmann::json::parse(ReadText(dir / "graph.json"));
   ASSERT_TRUE(graph.contains("route")) << "graph.json has no route";
@@ -483,7 +429,7 @@ void ExpectFailsCleanly(const std::string& args, const fs::path& dir,
   EXPECT_TRUE(o.out.empty()) << args << "\n" << o.out;
   if (dir_exists) {
     ASSERT_TRUE(fs::is_directory(dir)) << dir;
-    EXPECT_TRUE(Names(dir).empty()) << args;
+    EXPECT_TRUE(ListDir(dir).empty()) << args;
   } else {
     EXPECT_FALSE(fs::exists(dir)) << args << ": " << dir << " was created";
   }

@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "tests/engine/temp_dir.h"
+#include "tests/temp_dir.h"
 
 namespace evacsim::engine {
 namespace {

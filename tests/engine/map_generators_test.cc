@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "engine/map_server.h"
-#include "tests/engine/temp_dir.h"
+#include "tests/temp_dir.h"
 
 namespace evacsim::engine {
 namespace {

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "engine/raster.h"
-#include "tests/engine/temp_dir.h"
+#include "tests/temp_dir.h"
 
 namespace evacsim::engine {
 namespace {
