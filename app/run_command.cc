@@ -67,7 +67,7 @@ void Run(const RunOptions& options) {
                engine::ToString(scene.guidance.method), out.string().c_str());
 
   const engine::TrialResult result =
-      engine::RunTrial(setup.world, setup.route, setup.config, guidance::MakeIpoptSolver());
+      engine::RunTrial(*setup.world, setup.route, setup.config, guidance::MakeIpoptSolver());
   const nlohmann::ordered_json summary = Summarize(scene, result);
   const fs::path csv = out / "trajectory.csv";
   const fs::path json = out / "summary.json";

@@ -15,6 +15,9 @@
 #include <set>
 #include <sstream>
 
+#include "engine/grid_world.h"
+#include "engine/map_server.h"
+
 namespace evacsim::engine {
 
 namespace fs = std::filesystem;
@@ -239,12 +242,20 @@ class Reader {
 
 void ReadWorld(const Reader& r, const Field& world_field, SceneWorld* world) {
   r.CheckMap(world_field, "world", {"ellipses", "map", "mesh"});
-  for (const char* later : {"map", "mesh"}) {
-    if (const Field f = Reader::Get(world_field, later)) {
-      r.Fail(f.line, std::string("'world.") + later +
-                         "' is not supported yet; describe the free space with "
-                         "'world.ellipses'");
+  if (const Field f = Reader::Get(world_field, "mesh")) {
+    r.Fail(f.line, "'world.mesh' is not supported yet; use 'world.map' or 'world.ellipses'");
+  }
+  if (const Field f = Reader::Get(world_field, "map")) {
+    if (Reader::Get(world_field, "ellipses")) {
+      r.Fail(f.line, "'world' takes either 'map' or 'ellipses', not both");
     }
+    if (!f.node.IsScalar() || f.node.Scalar().empty()) {
+      r.Fail(f.line, "'world.map' must be the path of a map_server YAML");
+    }
+    world->kind = WorldKind::kMap;
+    world->map = f.node.Scalar();
+    world->map_line = f.line;
+    return;
   }
   const Field ellipses = r.Required(world_field, "ellipses", "world");
   if (!ellipses.node.IsSequence() || ellipses.node.size() == 0) {
@@ -482,41 +493,49 @@ bool BuildEllipseRoute(const std::vector<guidance::Ellipse>& ellipses, const Eig
   return true;
 }
 
+namespace {
+
+// A map world: the offline map of the map_server map, the route over it and
+// the grid world; with the context method, P_context within R of the UAV.
+template <typename Fail>
+TrialSetup MakeMapSetup(const Scene& scene, TrialConfig config, const Fail& fail) {
+  const fs::path path = scene.Resolve(scene.world.map);
+  std::shared_ptr<guidance::OfflineMap> map;
+  try {
+    map = std::make_shared<guidance::OfflineMap>(LoadMapServerMap(path),
+                                                 guidance::OfflineMapParams{});
+  } catch (const std::exception& e) {  // MapError names the map file
+    throw fail(scene.world.map_line, "world.map: " + std::string(e.what()));
+  }
+  const auto route_from = [&](const Eigen::Vector2d& start, int start_line, const char* who) {
+    guidance::RouteQuery q = map->Query(start, scene.goal);
+    if (q.status != guidance::RouteStatus::kOk) {
+      const bool goal_bad = q.status == guidance::RouteStatus::kGoalBlocked ||
+                            q.status == guidance::RouteStatus::kGoalOutsideMap;
+      throw fail(goal_bad ? scene.lines.goal : start_line, std::string(who) + ": " + q.message);
+    }
+    return q;
+  };
+  const guidance::RouteQuery route =
+      route_from(scene.uav_start.position, scene.lines.uav_start, "start.uav");
+  route_from(scene.human_start.position, scene.lines.human_start, "start.human");
+  if (scene.guidance.method == GuidanceMethod::kContext) {
+    config.context_at = [map](const Eigen::Vector2d& p) {
+      return map->ContextSum(p, guidance::kContextRadiusM, guidance::kContextWeights);
+    };
+  }
+  auto world = std::make_shared<GridWorld>(map->grid(), map->blocked());
+  return TrialSetup{world, map, route.route, config};
+}
+
+}  // namespace
+
 TrialSetup MakeTrialSetup(const Scene& scene) {
   const std::string file = scene.file.empty() ? std::string("scene") : scene.file;
   const auto fail = [&](int line, const std::string& problem) -> SceneError {
     return SceneError(file + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": " +
                       problem);
   };
-  std::vector<guidance::Ellipse> ellipses;
-  for (size_t i = 0; i < scene.world.ellipses.size(); ++i) {
-    const EllipseSpec& s = scene.world.ellipses[i];
-    try {
-      ellipses.push_back(
-          guidance::EllipseFromAxes(s.center, s.axes.x(), s.axes.y(), s.angle_deg * M_PI / 180.0));
-    } catch (const std::invalid_argument& e) {
-      throw fail(s.line, "world.ellipses[" + std::to_string(i) + "]: " + e.what());
-    }
-  }
-  if (ellipses.empty()) throw fail(0, "the world has no free-space ellipse");
-  EllipseWorld world(ellipses);
-
-  const auto require_free = [&](const Eigen::Vector2d& p, const char* name, int line) {
-    if (!world.IsFree(p)) {
-      throw fail(line, std::string(name) + " " + Format(p) +
-                           " is outside the free space (in no world ellipse)");
-    }
-  };
-  require_free(scene.uav_start.position, "start.uav", scene.lines.uav_start);
-  require_free(scene.human_start.position, "start.human", scene.lines.human_start);
-  require_free(scene.goal, "goal", scene.lines.goal);
-  guidance::Route route;
-  if (!BuildEllipseRoute(ellipses, scene.uav_start.position, scene.goal, &route)) {
-    throw fail(scene.lines.goal, "goal " + Format(scene.goal) +
-                                     " cannot be reached from start.uav: no chain of "
-                                     "overlapping world ellipses joins them");
-  }
-
   TrialConfig config;
   config.nmpc = scene.guidance.nmpc;
   config.lookahead_m = scene.guidance.lookahead_m;
@@ -534,7 +553,37 @@ TrialSetup MakeTrialSetup(const Scene& scene) {
   } catch (const std::invalid_argument& e) {
     throw fail(0, e.what());
   }
-  return TrialSetup{std::move(world), std::move(route), config};
+  if (scene.world.kind == WorldKind::kMap) return MakeMapSetup(scene, config, fail);
+
+  std::vector<guidance::Ellipse> ellipses;
+  for (size_t i = 0; i < scene.world.ellipses.size(); ++i) {
+    const EllipseSpec& s = scene.world.ellipses[i];
+    try {
+      ellipses.push_back(
+          guidance::EllipseFromAxes(s.center, s.axes.x(), s.axes.y(), s.angle_deg * M_PI / 180.0));
+    } catch (const std::invalid_argument& e) {
+      throw fail(s.line, "world.ellipses[" + std::to_string(i) + "]: " + e.what());
+    }
+  }
+  if (ellipses.empty()) throw fail(0, "the world has no free-space ellipse");
+  const auto world = std::make_shared<EllipseWorld>(ellipses);
+
+  const auto require_free = [&](const Eigen::Vector2d& p, const char* name, int line) {
+    if (!world->IsFree(p)) {
+      throw fail(line, std::string(name) + " " + Format(p) +
+                           " is outside the free space (in no world ellipse)");
+    }
+  };
+  require_free(scene.uav_start.position, "start.uav", scene.lines.uav_start);
+  require_free(scene.human_start.position, "start.human", scene.lines.human_start);
+  require_free(scene.goal, "goal", scene.lines.goal);
+  guidance::Route route;
+  if (!BuildEllipseRoute(ellipses, scene.uav_start.position, scene.goal, &route)) {
+    throw fail(scene.lines.goal, "goal " + Format(scene.goal) +
+                                     " cannot be reached from start.uav: no chain of "
+                                     "overlapping world ellipses joins them");
+  }
+  return TrialSetup{world, nullptr, std::move(route), config};
 }
 
 Scene ParseScene(const std::string& yaml, const fs::path& file) {

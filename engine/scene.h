@@ -20,6 +20,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -27,8 +28,10 @@
 #include "engine/cone_human.h"
 #include "engine/ellipse_world.h"
 #include "engine/trial.h"
+#include "engine/world.h"
 #include "guidance/ellipse.h"
 #include "guidance/nmpc_params.h"
+#include "guidance/offline_map.h"
 #include "guidance/route_follower.h"
 
 namespace evacsim::engine {
@@ -46,13 +49,15 @@ struct EllipseSpec {
   int line = 0;  // 1-based line in the scene file, 0 if not from a file
 };
 
-// The world's source. Grid maps (`map:`, ROS map_server) and meshes (`mesh:`)
-// come with later issues as further kinds, each with its own spec member.
-enum class WorldKind { kEllipses };
+// The world's source: a union of ellipses, or a ROS map_server grid map
+// (`map: PATH`, relative to the scene). Meshes (`mesh:`) come later.
+enum class WorldKind { kEllipses, kMap };
 
 struct SceneWorld {
   WorldKind kind = WorldKind::kEllipses;
   std::vector<EllipseSpec> ellipses;  // kEllipses: free space is their union
+  std::string map;                    // kMap: the map YAML as written
+  int map_line = 0;
 };
 
 enum class GuidanceMethod {
@@ -115,15 +120,19 @@ Scene ParseScene(const std::string& yaml, const std::filesystem::path& file);
 
 // What RunTrial takes.
 struct TrialSetup {
-  EllipseWorld world;
+  std::shared_ptr<const World> world;
+  std::shared_ptr<const guidance::OfflineMap> map;  // map worlds only
   guidance::Route route;
   TrialConfig config;
 };
 
-// Builds the world, the route (BuildEllipseRoute from the UAV start to the
-// goal) and the trial configuration. Throws SceneError naming the scene file
-// when a start or the goal is outside the free space, the goal cannot be
-// reached, or a parameter is invalid.
+// Builds the world, the route from the UAV start to the goal and the trial
+// configuration. An ellipse world routes with BuildEllipseRoute; a map world
+// builds the offline map (ellipses, route graph, turning points), routes over
+// it, and with the context method sums P_context within R of the UAV each
+// step. Throws SceneError naming the scene file when the map cannot be read,
+// a start or the goal is outside the free space or in an obstacle, the goal
+// cannot be reached, or a parameter is invalid.
 TrialSetup MakeTrialSetup(const Scene& scene);
 
 // True when the two ellipses share a point, up to the sampling: an

@@ -71,7 +71,7 @@ TEST(Scene, OpenAreaSpellsOutTheDefaults) {
 TEST(Scene, OpenAreaBecomesATrialSetup) {
   const Scene scene = LoadScene(kOpenArea);
   const TrialSetup setup = MakeTrialSetup(scene);
-  EXPECT_EQ(setup.world.ellipses().size(), 3u);
+  EXPECT_EQ(dynamic_cast<const EllipseWorld&>(*setup.world).ellipses().size(), 3u);
   // UAV start in the west ellipse only, exit in the east one only: a chain of three.
   ASSERT_EQ(setup.route.ellipses.size(), 3u);
   ASSERT_EQ(setup.route.waypoints.size(), 3u);
@@ -157,8 +157,8 @@ TEST(Scene, ReadsEveryParameter) {
   // The ellipse is turned: its long axis runs at 30 degrees.
   const TrialSetup setup = MakeTrialSetup(s);
   const Eigen::Vector2d along(9.0 * std::cos(M_PI / 6), 9.0 * std::sin(M_PI / 6));
-  EXPECT_TRUE(setup.world.IsFree(along));
-  EXPECT_FALSE(setup.world.IsFree(Eigen::Vector2d(9.0, -1.0)));
+  EXPECT_TRUE(setup.world->IsFree(along));
+  EXPECT_FALSE(setup.world->IsFree(Eigen::Vector2d(9.0, -1.0)));
 }
 
 // A bad scene: which line of kBase to change (1-based; 0 appends one), the
@@ -218,8 +218,8 @@ const BadCase kBadCases[] = {
      "'world.ellipses[0].axes' must be two semi-axes > 0 (got '0')"},
     {"MissingGoal", 4, "", 0, "missing key 'goal'"},
     {"MissingUavStart", 7, "", 5, "missing key 'uav' in 'start'"},
-    {"GridMapNotYet", 3, "  map: maps/simple.yaml", 3,
-     "'world.map' is not supported yet; describe the free space with 'world.ellipses'"},
+    {"MapAndEllipses", 3, "  map: maps/simple.yaml", 3,
+     "'world' takes either 'map' or 'ellipses', not both"},
     {"UavStartOutside", 7, "  uav: [-12, 0, 0]", 7,
      "start.uav (-12, 0) is outside the free space (in no world ellipse)"},
     {"HumanStartOutside", 6, "  human: [0, 6, 0]", 6,
@@ -399,6 +399,61 @@ TEST(EllipseOverlap, DetectsCrossingsThatHoldNeitherCentre) {
   // One inside the other.
   EXPECT_TRUE(EllipsesOverlap(guidance::EllipseFromAxes({0, 0}, 5, 5, 0),
                               guidance::EllipseFromAxes({1, 1}, 1, 1, 0)));
+}
+
+}  // namespace
+}  // namespace evacsim::engine
+
+namespace evacsim::engine {
+namespace {
+
+// A scene on the real depot map (../shared), relative to the scene file.
+std::string DepotScene(const std::string& goal, const std::string& method = "context") {
+  return "world: {map: " + std::string(EVACSIM_SHARED_DIR) +
+         "/data/maps/depot.yaml}\n"
+         "goal: " +
+         goal +
+         "\n"
+         "start: {human: [3.0, 3.0, 0.0], uav: [4.5, 3.0, 0.0]}\n"
+         "guidance: {method: " +
+         method + "}\n";
+}
+
+TEST(SceneMapWorld, DepotSceneRoutesOverTheOfflineMapWithContext) {
+  const Scene scene = ParseScene(DepotScene("[14.0, 3.0]"), "depot_scene.yaml");
+  EXPECT_EQ(scene.world.kind, WorldKind::kMap);
+  const TrialSetup setup = MakeTrialSetup(scene);
+  ASSERT_NE(setup.map, nullptr);
+  EXPECT_FALSE(setup.route.ellipses.empty());
+  EXPECT_EQ(setup.route.waypoints.back(), Eigen::Vector2d(14.0, 3.0));
+  ASSERT_TRUE(bool(setup.config.context_at));
+  // The context sum is the offline map's, within R, with the paper's weights.
+  for (const guidance::TurningPoint& t : setup.map->turns()) {
+    EXPECT_GT(setup.config.context_at(t.position), 0.0);
+  }
+  EXPECT_FALSE(setup.world->IsFree(Eigen::Vector2d(-1.0, 3.0)));
+  const TrialSetup plain =
+      MakeTrialSetup(ParseScene(DepotScene("[14.0, 3.0]", "no-context"), "depot_scene.yaml"));
+  EXPECT_FALSE(bool(plain.config.context_at));
+  EXPECT_EQ(plain.config.context_sum, 0.0);
+}
+
+TEST(SceneMapWorld, BadMapScenesNameTheFileAndTheProblem) {
+  try {
+    ParseScene(
+        "world: {map: no/such.yaml}\ngoal: [1, 1]\nstart: {human: [0, 0, 0], uav: [1, 0, 0]}\n",
+        "s.yaml");
+    FAIL() << "a missing map was accepted";
+  } catch (const SceneError& e) {
+    EXPECT_THAT(e.what(), ::testing::StartsWith("s.yaml:1: world.map: "));
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("no/such.yaml"));
+  }
+  try {
+    ParseScene(DepotScene("[-5.0, 3.0]"), "s.yaml");
+    FAIL() << "a goal outside the map was accepted";
+  } catch (const SceneError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("outside the map"));
+  }
 }
 
 }  // namespace
