@@ -17,6 +17,7 @@
 
 #include "engine/grid_world.h"
 #include "engine/map_server.h"
+#include "guidance/ellipse_overlap.h"
 
 namespace evacsim::engine {
 
@@ -390,64 +391,7 @@ void ReadScene(const Reader& r, const YAML::Node& root_node, Scene* scene) {
   if (const Field f = Reader::Get(root, "sim")) ReadSim(r, f, &scene->sim);
 }
 
-// Points of the ellipse's interior on a polar grid in its own frame: the
-// centre, then kOverlapRadii rings (the last on the boundary) of
-// kOverlapAngles points.
-std::vector<Eigen::Vector2d> SampleInterior(const guidance::Ellipse& e) {
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(e.shape);
-  const Eigen::Matrix2d to_world =
-      eig.eigenvectors() * eig.eigenvalues().cwiseSqrt().cwiseInverse().asDiagonal();
-  std::vector<Eigen::Vector2d> points;
-  points.reserve(kOverlapRadii * kOverlapAngles + 1);
-  points.push_back(e.center);
-  for (int i = 1; i <= kOverlapRadii; ++i) {
-    const double radius = static_cast<double>(i) / kOverlapRadii;
-    for (int j = 0; j < kOverlapAngles; ++j) {
-      const double t = 2.0 * M_PI * j / kOverlapAngles;
-      points.push_back(e.center +
-                       to_world * Eigen::Vector2d(radius * std::cos(t), radius * std::sin(t)));
-    }
-  }
-  return points;
-}
-
-double MaxSemiAxis(const guidance::Ellipse& e) {
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(e.shape, Eigen::EigenvaluesOnly);
-  return 1.0 / std::sqrt(eig.eigenvalues().minCoeff());
-}
-
 }  // namespace
-
-bool EllipsesOverlap(const guidance::Ellipse& a, const guidance::Ellipse& b) {
-  if (a.Contains(b.center) || b.Contains(a.center)) return true;
-  if ((a.center - b.center).norm() > MaxSemiAxis(a) + MaxSemiAxis(b)) return false;
-  for (const auto& p : SampleInterior(a)) {
-    if (b.Contains(p)) return true;
-  }
-  for (const auto& p : SampleInterior(b)) {
-    if (a.Contains(p)) return true;
-  }
-  return false;
-}
-
-bool IntersectionPoint(const guidance::Ellipse& a, const guidance::Ellipse& b,
-                       Eigen::Vector2d* point) {
-  const Eigen::Vector2d mid = 0.5 * (a.center + b.center);
-  std::vector<Eigen::Vector2d> samples = SampleInterior(a);
-  const std::vector<Eigen::Vector2d> more = SampleInterior(b);
-  samples.insert(samples.end(), more.begin(), more.end());
-  // First points well inside both, then any point strictly inside both.
-  for (const double limit : {kWaypointLevel, 1.0 - 1e-9}) {
-    double best = std::numeric_limits<double>::infinity();
-    for (const auto& p : samples) {
-      if (std::max(a.Level(p), b.Level(p)) > limit) continue;
-      const double d = (p - mid).squaredNorm();
-      if (d < best) best = d, *point = p;
-    }
-    if (std::isfinite(best)) return true;
-  }
-  return false;
-}
 
 bool BuildEllipseRoute(const std::vector<guidance::Ellipse>& ellipses, const Eigen::Vector2d& start,
                        const Eigen::Vector2d& goal, guidance::Route* route) {
@@ -468,7 +412,7 @@ bool BuildEllipseRoute(const std::vector<guidance::Ellipse>& ellipses, const Eig
       break;
     }
     for (int j = 0; j < n; ++j) {
-      if (parent[j] == -2 && EllipsesOverlap(ellipses[i], ellipses[j])) {
+      if (parent[j] == -2 && guidance::TestOverlap(ellipses[i], ellipses[j]).overlaps) {
         parent[j] = i;
         queue.push(j);
       }
@@ -483,9 +427,10 @@ bool BuildEllipseRoute(const std::vector<guidance::Ellipse>& ellipses, const Eig
   for (size_t k = 0; k < chain.size(); ++k) {
     out.ellipses.push_back(ellipses[chain[k]]);
     Eigen::Vector2d waypoint = goal;
-    if (k + 1 < chain.size() &&
-        !IntersectionPoint(ellipses[chain[k]], ellipses[chain[k + 1]], &waypoint)) {
-      return false;  // overlapping only on the boundary
+    if (k + 1 < chain.size()) {
+      const guidance::Overlap o = guidance::TestOverlap(ellipses[chain[k]], ellipses[chain[k + 1]]);
+      if (!(o.depth > 0.0)) return false;  // touching only on the boundary
+      waypoint = o.point;                  // the deepest point of both
     }
     out.waypoints.push_back(waypoint);
   }

@@ -135,26 +135,11 @@ struct TrialSetup {
 // cannot be reached, or a parameter is invalid.
 TrialSetup MakeTrialSetup(const Scene& scene);
 
-// True when the two ellipses share a point, up to the sampling: an
-// approximation that tests a polar grid of points of each ellipse's interior
-// (kOverlapRadii x kOverlapAngles) against the other ellipse, so overlaps
-// thinner than the grid spacing (about 1/40 of a semi-axis) may be missed.
-// The exact Gilitschenski-Hanebeck test comes with the offline map.
-bool EllipsesOverlap(const guidance::Ellipse& a, const guidance::Ellipse& b);
-// A point inside both ellipses: of the sampled points in the intersection, the
-// closest to the midpoint of the two centres, preferring points well inside
-// both (level <= kWaypointLevel). False when no sample lies in both.
-bool IntersectionPoint(const guidance::Ellipse& a, const guidance::Ellipse& b,
-                       Eigen::Vector2d* point);
-
-constexpr int kOverlapRadii = 40;
-constexpr int kOverlapAngles = 120;
-constexpr double kWaypointLevel = 0.64;  // (0.8)^2: 80% of the way to the boundary
-
 // The route through a union of ellipses from `start` to `goal`: the chain of
 // fewest ellipses from one holding the start to one holding the goal, by
-// breadth-first search over overlapping pairs (EllipsesOverlap). Each waypoint
-// is the IntersectionPoint of its ellipse and the next; the last is the goal.
+// breadth-first search over overlapping pairs (Gilitschenski-Hanebeck). Each
+// waypoint is the deepest point of its ellipse and the next; the last is the
+// goal.
 // With start and goal in one ellipse the route is that ellipse alone. Returns
 // false when the start or the goal is in no ellipse or no chain joins them.
 bool BuildEllipseRoute(const std::vector<guidance::Ellipse>& ellipses, const Eigen::Vector2d& start,

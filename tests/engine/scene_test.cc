@@ -339,10 +339,10 @@ TEST(EllipseRoute, ChainsOverlappingEllipsesAndSkipsDetours) {
   ASSERT_EQ(route.waypoints.size(), 3u);
   for (int i = 0; i < 2; ++i) {
     // Well inside both: at most 80% of the way to either boundary.
-    EXPECT_LE(route.ellipses[i].Level(route.waypoints[i]), kWaypointLevel) << i;
-    EXPECT_LE(route.ellipses[i + 1].Level(route.waypoints[i]), kWaypointLevel) << i;
+    EXPECT_LE(route.ellipses[i].Level(route.waypoints[i]), 0.64) << i;
+    EXPECT_LE(route.ellipses[i + 1].Level(route.waypoints[i]), 0.64) << i;
   }
-  // Of the intersection, the point nearest the midpoint of the centres.
+  // The deepest point of each pair: midway, for these symmetric pairs.
   EXPECT_LT((route.waypoints[0] - Eigen::Vector2d(4, 0)).norm(), 0.1);
   EXPECT_LT((route.waypoints[1] - Eigen::Vector2d(12, 0)).norm(), 0.1);
   EXPECT_EQ(route.waypoints[2], goal);
@@ -352,8 +352,9 @@ TEST(EllipseRoute, ThinOverlapStillGivesAWaypointInsideBoth) {
   // The two overlap only for x in [4, 6], where no point is 80% inside both.
   const auto a = guidance::EllipseFromAxes({0, 0}, 6, 2, 0);
   const auto b = guidance::EllipseFromAxes({10, 0}, 6, 2, 0);
-  Eigen::Vector2d p;
-  ASSERT_TRUE(IntersectionPoint(a, b, &p));
+  guidance::Route route;
+  ASSERT_TRUE(BuildEllipseRoute({a, b}, {-3, 0}, {13, 0}, &route));
+  const Eigen::Vector2d p = route.waypoints[0];
   EXPECT_LT(a.Level(p), 1.0);
   EXPECT_LT(b.Level(p), 1.0);
   EXPECT_LT((p - Eigen::Vector2d(5, 0)).norm(), 0.2);
@@ -381,24 +382,17 @@ TEST(EllipseRoute, FailsWithoutAChainOrOutsideTheFreeSpace) {
   EXPECT_TRUE(route.ellipses.empty());                              // left alone
 }
 
-TEST(EllipseOverlap, DetectsCrossingsThatHoldNeitherCentre) {
+TEST(EllipseRoute, CrossesEllipsesThatHoldNeitherCentre) {
   const auto horizontal = guidance::EllipseFromAxes({0, 0}, 5, 0.5, 0);
   const auto vertical = guidance::EllipseFromAxes({4, 3}, 0.5, 4, 0);  // crosses near (4, 0)
   ASSERT_FALSE(horizontal.Contains(vertical.center));
   ASSERT_FALSE(vertical.Contains(horizontal.center));
-  EXPECT_TRUE(EllipsesOverlap(horizontal, vertical));
-  EXPECT_TRUE(EllipsesOverlap(vertical, horizontal));
-  Eigen::Vector2d p;
-  ASSERT_TRUE(IntersectionPoint(horizontal, vertical, &p));
-  EXPECT_TRUE(horizontal.Contains(p));
-  EXPECT_TRUE(vertical.Contains(p));
-
+  guidance::Route route;
+  ASSERT_TRUE(BuildEllipseRoute({horizontal, vertical}, {-4, 0}, {4, 6}, &route));
+  EXPECT_TRUE(horizontal.Contains(route.waypoints[0]));
+  EXPECT_TRUE(vertical.Contains(route.waypoints[0]));
   const auto apart = guidance::EllipseFromAxes({4, 6}, 0.5, 4, 0);  // starts at y = 2: a gap
-  EXPECT_FALSE(EllipsesOverlap(horizontal, apart));
-  EXPECT_FALSE(IntersectionPoint(horizontal, apart, &p));
-  // One inside the other.
-  EXPECT_TRUE(EllipsesOverlap(guidance::EllipseFromAxes({0, 0}, 5, 5, 0),
-                              guidance::EllipseFromAxes({1, 1}, 1, 1, 0)));
+  EXPECT_FALSE(BuildEllipseRoute({horizontal, apart}, {-4, 0}, {4, 8}, &route));
 }
 
 }  // namespace
