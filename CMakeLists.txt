@@ -54,6 +54,7 @@ add_library(evacsim_engine STATIC
   engine/cone_human.cc
   engine/ellipse_world.cc
   engine/grid_world.cc
+  engine/handoff.cc
   engine/map_generators.cc
   engine/map_picture.cc
   engine/map_server.cc
