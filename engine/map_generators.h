@@ -37,6 +37,39 @@ guidance::OccupancyGrid GenerateMaze(std::uint64_t seed, double size_m = 54.0,
                                      double resolution = 0.1, double corridor_m = 3.0,
                                      double wall_m = 0.3);
 
+// An office-like floor like the paper's Simple environment: size_m x size_m
+// metres, with a closed outer wall 0.3 m thick. Corridors 3 m wide run from
+// the west side to the east side in a Z (east, a quarter turn north or south,
+// east again), with two side corridors branching off it, each with a quarter
+// turn of its own. Rooms 4 to 10 m a side line the corridors behind walls
+// 0.3 m thick, each with one door 1.2 m wide onto its corridor. Everything
+// else is occupied; every free cell is 4-connected to every other.
+//
+// The grid is N = round(size_m / resolution) cells square with its origin at
+// (0, 0); lengths in metres are rounded to whole cells. Like GenerateMaze it
+// depends only on its arguments (std::mt19937_64(seed), no std
+// distributions). Throws std::invalid_argument for a non-finite or
+// non-positive argument or size_m below 30 m.
+guidance::OccupancyGrid GenerateSimple(std::uint64_t seed, double size_m = 54.0,
+                                       double resolution = 0.1);
+
+// A forest like the paper's Forest environment: size_m x size_m metres inside
+// a closed outer wall 0.3 m thick, with scattered obstacles of different
+// shapes and sizes: discs (radius 0.3 to 1.5 m), rectangles (0.6 to 3 m a
+// side) and elongated blocks (0.6 to 1 m by 4 to 8 m, along x or y). Each is
+// at least 1.5 m (bounding box to bounding box) from the others and the outer
+// wall, and one that would split the free space (checked by a 4-connected
+// flood fill) is taken out again, so the free space is one 4-connected
+// region. Up to size_m^2 / 40 obstacles are placed (72 for 54 m).
+//
+// Grid, determinism and errors as GenerateSimple (size_m at least 10 m).
+guidance::OccupancyGrid GenerateForest(std::uint64_t seed, double size_m = 54.0,
+                                       double resolution = 0.1);
+
+// Whether the free cells of `grid` form one 4-connected region (false when
+// there is none).
+bool FreeSpaceIsConnected(const guidance::OccupancyGrid& grid);
+
 // Writes `grid` as a map_server map: the YAML at yaml_path and a binary PGM
 // named after it (yaml stem + ".pgm") in the same folder, which the YAML names
 // by that relative name. Trinary: occupied 0, free 254, unknown 205, with

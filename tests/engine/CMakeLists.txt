@@ -3,6 +3,7 @@ evacsim_test_binary(engine_tests integration
   atomic_file_test.cc
   cone_human_test.cc
   grid_world_test.cc
+  handoff_test.cc
   map_generators_test.cc
   map_picture_test.cc
   map_server_test.cc
@@ -10,5 +11,6 @@ evacsim_test_binary(engine_tests integration
   raster_test.cc
   scene_test.cc
   trajectory_log_test.cc
-  trial_test.cc)
+  trial_test.cc
+  world_scenes_test.cc)
 target_link_libraries(engine_tests PRIVATE GTest::gmock ZLIB::ZLIB)
