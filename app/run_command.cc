@@ -9,6 +9,7 @@
 
 #include "app/commands.h"
 #include "engine/atomic_file.h"
+#include "engine/handoff.h"
 #include "engine/scene.h"
 #include "engine/trajectory_log.h"
 #include "engine/trial.h"
@@ -41,7 +42,10 @@ nlohmann::ordered_json Summarize(const engine::Scene& scene, const engine::Trial
   j["seed"] = scene.sim.seed;
   j["reached"] = result.reached;
   j["tmt_s"] = result.tmt_s;
-  j["attention_rate"] = result.attention_rate;
+  // The hand-off person follows checkpoints; no guide is watched.
+  const bool handoff = scene.guidance.method == engine::GuidanceMethod::kHandoff;
+  j["attention_rate"] =
+      handoff ? nlohmann::ordered_json() : nlohmann::ordered_json(result.attention_rate);
   j["collisions"] = result.collisions;
   j["steps"] = result.steps.size();
   j["mpc_median_ms"] = engine::Median(solve_ms);
@@ -57,7 +61,7 @@ void Run(const RunOptions& options) {
   if (options.seed_option->count() > 0) scene.sim.seed = options.seed;
   if (options.method_option->count() > 0 &&
       !engine::ParseGuidanceMethod(options.method, &scene.guidance.method)) {
-    throw std::runtime_error("--method must be context or no-context");
+    throw std::runtime_error("--method must be context, no-context or hand-off");
   }
   engine::TrialSetup setup = engine::MakeTrialSetup(scene);
   const fs::path out(options.out);
@@ -66,17 +70,28 @@ void Run(const RunOptions& options) {
                static_cast<unsigned long long>(scene.sim.seed),
                engine::ToString(scene.guidance.method), out.string().c_str());
 
+  const bool handoff = scene.guidance.method == engine::GuidanceMethod::kHandoff;
+  engine::HandoffConfig handoff_config;
+  handoff_config.speed_mps = scene.human.cone.speed_mps;
+  handoff_config.dt_s = setup.config.dt_s;
+  handoff_config.max_time_s = setup.config.max_time_s;
+  handoff_config.exit_radius_m = setup.config.exit_radius_m;
+  handoff_config.seed = scene.sim.seed;
   const engine::TrialResult result =
-      engine::RunTrial(*setup.world, setup.route, setup.config, guidance::MakeIpoptSolver());
+      handoff
+          ? engine::RunHandoffTrial(*setup.world, setup.human_path, handoff_config)
+          : engine::RunTrial(*setup.world, setup.route, setup.config, guidance::MakeIpoptSolver());
   const nlohmann::ordered_json summary = Summarize(scene, result);
   const fs::path csv = out / "trajectory.csv";
   const fs::path json = out / "summary.json";
   engine::WriteFileAtomically(csv, engine::FormatTrajectoryCsv(result.steps, setup.config.dt_s));
   engine::WriteFileAtomically(json, summary.dump(2) + "\n");
 
-  std::printf("%s in %.1f s, attention %.1f %%, %d collisions\n",
-              result.reached ? "reached the exit" : "did not reach the exit", result.tmt_s,
-              100.0 * result.attention_rate, result.collisions);
+  std::printf(
+      "%s in %.1f s, attention %s, %d collisions\n",
+      result.reached ? "reached the exit" : "did not reach the exit", result.tmt_s,
+      handoff ? "n/a (hand-off)" : (std::to_string(100.0 * result.attention_rate) + " %").c_str(),
+      result.collisions);
   std::printf("mpc: median %.2f ms, p95 %.2f ms (%d solves, %d fallbacks, %d brakes)\n",
               summary["mpc_median_ms"].get<double>(), summary["mpc_p95_ms"].get<double>(),
               result.guide.solves, result.guide.fallbacks, result.guide.brakes);
@@ -96,7 +111,7 @@ void AddRunCommand(CLI::App& app) {
       run->add_option("--seed", options->seed, "Random seed (default: the scene's sim.seed)");
   options->method_option = run->add_option("--method", options->method,
                                            "Guidance method (default: the scene's guidance.method)")
-                               ->check(CLI::IsMember({"context", "no-context"}));
+                               ->check(CLI::IsMember({"context", "no-context", "hand-off"}));
   run->callback([options]() { Run(*options); });
 }
 

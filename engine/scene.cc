@@ -27,6 +27,7 @@ const char* ToString(GuidanceMethod method) {
   switch (method) {
     case GuidanceMethod::kContext: return "context";
     case GuidanceMethod::kNoContext: return "no-context";
+    case GuidanceMethod::kHandoff: return "hand-off";
   }
   return "unknown";
 }
@@ -36,6 +37,8 @@ bool ParseGuidanceMethod(const std::string& text, GuidanceMethod* method) {
     *method = GuidanceMethod::kContext;
   } else if (text == "no-context") {
     *method = GuidanceMethod::kNoContext;
+  } else if (text == "hand-off") {
+    *method = GuidanceMethod::kHandoff;
   } else {
     return false;
   }
@@ -303,7 +306,8 @@ void ReadGuidance(const Reader& r, const Field& map, SceneGuidance* g) {
     const std::string text = r.String(f, "guidance.method");
     if (text == "hand-off") r.Fail(f.line, "'guidance.method' hand-off is not supported yet");
     if (!ParseGuidanceMethod(text, &g->method)) {
-      r.Fail(f.line, "'guidance.method' must be context or no-context (got '" + text + "')");
+      r.Fail(f.line,
+             "'guidance.method' must be context, no-context or hand-off (got '" + text + "')");
     }
   }
   guidance::NmpcParams& p = g->nmpc;
@@ -463,14 +467,17 @@ TrialSetup MakeMapSetup(const Scene& scene, TrialConfig config, const Fail& fail
   };
   const guidance::RouteQuery route =
       route_from(scene.uav_start.position, scene.lines.uav_start, "start.uav");
-  route_from(scene.human_start.position, scene.lines.human_start, "start.human");
+  const guidance::RouteQuery human =
+      route_from(scene.human_start.position, scene.lines.human_start, "start.human");
   if (scene.guidance.method == GuidanceMethod::kContext) {
     config.context_at = [map](const Eigen::Vector2d& p) {
       return map->ContextSum(p, guidance::kContextRadiusM, guidance::kContextWeights);
     };
   }
   auto world = std::make_shared<GridWorld>(map->grid(), map->blocked());
-  return TrialSetup{world, map, route.route, config};
+  std::vector<Eigen::Vector2d> human_path = {scene.human_start.position};
+  human_path.insert(human_path.end(), human.route.waypoints.begin(), human.route.waypoints.end());
+  return TrialSetup{world, map, route.route, human_path, config};
 }
 
 }  // namespace
@@ -485,7 +492,7 @@ TrialSetup MakeTrialSetup(const Scene& scene) {
   config.nmpc = scene.guidance.nmpc;
   config.lookahead_m = scene.guidance.lookahead_m;
   config.context_sum =
-      scene.guidance.method == GuidanceMethod::kNoContext ? 0.0 : scene.guidance.context_sum;
+      scene.guidance.method == GuidanceMethod::kContext ? scene.guidance.context_sum : 0.0;
   config.human = scene.human.cone;
   config.human_start = scene.human_start;
   config.uav_start << scene.uav_start.position, scene.uav_start.yaw, 0.0, 0.0;
@@ -528,7 +535,15 @@ TrialSetup MakeTrialSetup(const Scene& scene) {
                                      " cannot be reached from start.uav: no chain of "
                                      "overlapping world ellipses joins them");
   }
-  return TrialSetup{world, nullptr, std::move(route), config};
+  guidance::Route from_human;
+  if (!BuildEllipseRoute(ellipses, scene.human_start.position, scene.goal, &from_human)) {
+    throw fail(scene.lines.goal, "goal " + Format(scene.goal) +
+                                     " cannot be reached from start.human: no chain of "
+                                     "overlapping world ellipses joins them");
+  }
+  std::vector<Eigen::Vector2d> human_path = {scene.human_start.position};
+  human_path.insert(human_path.end(), from_human.waypoints.begin(), from_human.waypoints.end());
+  return TrialSetup{world, nullptr, std::move(route), human_path, config};
 }
 
 Scene ParseScene(const std::string& yaml, const fs::path& file) {

@@ -63,9 +63,10 @@ struct SceneWorld {
 enum class GuidanceMethod {
   kContext,    // C_context on: the sum of P_context of nearby turning points
   kNoContext,  // C_context off (context_sum forced to 0)
+  kHandoff,    // no guide: the person follows checkpoints on the global path
 };
 const char* ToString(GuidanceMethod method);
-// Accepts "context" and "no-context". Returns false on anything else.
+// Accepts "context", "no-context" and "hand-off". Returns false on anything else.
 bool ParseGuidanceMethod(const std::string& text, GuidanceMethod* method);
 
 enum class HumanModel { kCone };
@@ -122,7 +123,8 @@ Scene ParseScene(const std::string& yaml, const std::filesystem::path& file);
 struct TrialSetup {
   std::shared_ptr<const World> world;
   std::shared_ptr<const guidance::OfflineMap> map;  // map worlds only
-  guidance::Route route;
+  guidance::Route route;                            // the UAV's, from its start
+  std::vector<Eigen::Vector2d> human_path;          // start.human, the waypoints, the exit
   TrialConfig config;
 };
 

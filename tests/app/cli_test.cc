@@ -139,6 +139,21 @@ TEST(Cli, SeedAndMethodFlagsOverrideTheScene) {
   EXPECT_EQ(summary2.at("method"), "context");
 }
 
+TEST(Cli, HandoffRunsWithoutAGuideAndHasNoAttentionRate) {
+  const TempDir dir;
+  const fs::path out = dir / "o";
+  const Output o = Evacsim("run --method hand-off --out " + Quote(out.string()));
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  const nlohmann::json summary = nlohmann::json::parse(ReadText(out / "summary.json"));
+  EXPECT_EQ(summary.at("method"), "hand-off");
+  EXPECT_EQ(summary.at("reached"), true);
+  EXPECT_TRUE(summary.at("attention_rate").is_null());
+  EXPECT_EQ(summary.at("solves"), 0);
+  // 29 m of path at 1 m/s with noise: about half a minute.
+  EXPECT_GT(summary.at("tmt_s").get<double>(), 20.0);
+  EXPECT_LT(summary.at("tmt_s").get<double>(), 60.0);
+}
+
 TEST(Cli, SceneWithAnUnknownKeyFailsAndWritesNothing) {
   const TempDir dir;
   const std::string scene = WriteShortScene(dir, "human: {speeed: 2}\n");

@@ -93,7 +93,7 @@ TEST(Scene, NoContextMethodSwitchesTheContextCostOff) {
   EXPECT_EQ(MakeTrialSetup(scene).config.context_sum, 0.3);
   ASSERT_TRUE(ParseGuidanceMethod("no-context", &scene.guidance.method));
   EXPECT_EQ(MakeTrialSetup(scene).config.context_sum, 0.0);
-  EXPECT_FALSE(ParseGuidanceMethod("hand-off", &scene.guidance.method));
+  EXPECT_FALSE(ParseGuidanceMethod("greedy", &scene.guidance.method));
   EXPECT_STREQ(ToString(GuidanceMethod::kNoContext), "no-context");
 }
 
@@ -206,7 +206,7 @@ const BadCase kBadCases[] = {
     {"NegativeFov", 9, "  fov_deg: -90", 9, "'human.fov_deg' must be in (0, 360] (got '-90')"},
     {"UnknownHumanModel", 9, "  model: robot", 9, "'human.model' must be cone (got 'robot')"},
     {"UnknownMethod", 11, "  method: greedy", 11,
-     "'guidance.method' must be context or no-context (got 'greedy')"},
+     "'guidance.method' must be context, no-context or hand-off (got 'greedy')"},
     {"FractionalSteps", 11, "  steps: 4.5", 11, "'guidance.steps' must be an integer (got '4.5')"},
     {"GammaAboveOne", 11, "  gamma: 1.5", 11, "'guidance.gamma' must be in [0, 1] (got '1.5')"},
     {"NegativeSeed", 13, "  seed: -3", 13, "'sim.seed' must be an integer >= 0 (got '-3')"},
@@ -448,6 +448,25 @@ TEST(SceneMapWorld, BadMapScenesNameTheFileAndTheProblem) {
   } catch (const SceneError& e) {
     EXPECT_THAT(e.what(), ::testing::HasSubstr("outside the map"));
   }
+}
+
+}  // namespace
+}  // namespace evacsim::engine
+
+namespace evacsim::engine {
+namespace {
+
+TEST(SceneHandoff, MethodParsesAndTheHumanPathRunsFromTheHumanToTheExit) {
+  const Scene scene = LoadScene(std::string(EVACSIM_SOURCE_DIR) + "/scenes/open_area.yaml");
+  Scene handoff = scene;
+  ASSERT_TRUE(ParseGuidanceMethod("hand-off", &handoff.guidance.method));
+  EXPECT_STREQ(ToString(handoff.guidance.method), "hand-off");
+  const TrialSetup setup = MakeTrialSetup(handoff);
+  ASSERT_GE(setup.human_path.size(), 2u);
+  EXPECT_EQ(setup.human_path.front(), scene.human_start.position);
+  EXPECT_EQ(setup.human_path.back(), scene.goal);
+  for (const Eigen::Vector2d& p : setup.human_path) EXPECT_TRUE(setup.world->IsFree(p));
+  EXPECT_EQ(setup.config.context_sum, 0.0);  // no guide, no context
 }
 
 }  // namespace
