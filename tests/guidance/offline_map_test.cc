@@ -28,52 +28,22 @@
 #include "engine/map_generators.h"
 #include "engine/map_server.h"
 #include "guidance/ellipse_overlap.h"
+#include "tests/guidance/test_maps.h"
 
 namespace evacsim::guidance {
 namespace {
+
+using test_support::Crossing;
+using test_support::Fill;
+using test_support::LCorridor;
+using test_support::Solid;
+using test_support::TJunction;
 
 const std::filesystem::path kDepotYaml =
     std::filesystem::path(EVACSIM_SHARED_DIR) / "data/maps/depot.yaml";
 constexpr std::uint64_t kMazeSeed = 1;
 
 // ---------------------------------------------------------------- grids
-
-OccupancyGrid Solid(double w_m, double h_m, double res = 0.1) {
-  return OccupancyGrid(int(std::lround(w_m / res)), int(std::lround(h_m / res)), res,
-                       Eigen::Vector2d::Zero(), OccupancyGrid::kOccupied);
-}
-
-// Sets the cells whose centres are in [x0, x1) x [y0, y1).
-void Fill(OccupancyGrid* g, double x0, double y0, double x1, double y1,
-          std::uint8_t value = OccupancyGrid::kFree) {
-  for (int y = 0; y < g->height; ++y) {
-    for (int x = 0; x < g->width; ++x) {
-      const Eigen::Vector2d c = g->CellCenter(x, y);
-      if (c.x() >= x0 && c.x() < x1 && c.y() >= y0 && c.y() < y1) g->at(x, y) = value;
-    }
-  }
-}
-
-OccupancyGrid LCorridor() {
-  OccupancyGrid g = Solid(24.0, 24.0);
-  Fill(&g, 2.0, 2.0, 20.0, 5.0);
-  Fill(&g, 17.0, 2.0, 20.0, 22.0);
-  return g;
-}
-
-OccupancyGrid TJunction() {
-  OccupancyGrid g = Solid(30.0, 20.0);
-  Fill(&g, 2.0, 2.0, 28.0, 5.0);
-  Fill(&g, 13.5, 5.0, 16.5, 18.0);
-  return g;
-}
-
-OccupancyGrid Crossing() {
-  OccupancyGrid g = Solid(30.0, 30.0);
-  Fill(&g, 2.0, 13.5, 28.0, 16.5);
-  Fill(&g, 13.5, 2.0, 16.5, 28.0);
-  return g;
-}
 
 // A 10 m room with four rooms around it behind 0.3 m walls, joined by
 // doors 0.9 to 1.2 m wide (0.4 to 0.7 m once inflated).

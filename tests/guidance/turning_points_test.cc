@@ -12,26 +12,18 @@
 
 #include "guidance/distance_transform.h"
 #include "guidance/offline_map.h"
+#include "tests/guidance/test_maps.h"
 
 namespace evacsim::guidance {
 namespace {
 
+using test_support::Crossing;
+using test_support::Fill;
+using test_support::LCorridor;
+using test_support::Solid;
+using test_support::TJunction;
+
 constexpr double kRes = 0.1;
-
-OccupancyGrid Solid(double w_m, double h_m) {
-  return OccupancyGrid(int(std::lround(w_m / kRes)), int(std::lround(h_m / kRes)), kRes,
-                       Eigen::Vector2d::Zero(), OccupancyGrid::kOccupied);
-}
-
-// Frees the cells whose centres are in [x0, x1) x [y0, y1).
-void Free(OccupancyGrid* g, double x0, double y0, double x1, double y1) {
-  for (int y = 0; y < g->height; ++y) {
-    for (int x = 0; x < g->width; ++x) {
-      const Eigen::Vector2d c = g->CellCenter(x, y);
-      if (c.x() >= x0 && c.x() < x1 && c.y() >= y0 && c.y() < y1) g->at(x, y) = 0;
-    }
-  }
-}
 
 // Inflated by the default UAV radius, as OfflineMap does before it looks
 // for turning points.
@@ -71,28 +63,7 @@ void ExpectOneTurn(const std::vector<TurningPoint>& turns, TurnType type, int wa
 
 OccupancyGrid Straight() {
   OccupancyGrid g = Solid(30.0, 8.0);
-  Free(&g, 2.0, 2.5, 28.0, 5.5);
-  return g;
-}
-
-OccupancyGrid LCorner() {  // centre lines meet at (18.5, 3.5)
-  OccupancyGrid g = Solid(24.0, 24.0);
-  Free(&g, 2.0, 2.0, 20.0, 5.0);
-  Free(&g, 17.0, 2.0, 20.0, 22.0);
-  return g;
-}
-
-OccupancyGrid TJunction() {  // at (15, 3.5)
-  OccupancyGrid g = Solid(30.0, 20.0);
-  Free(&g, 2.0, 2.0, 28.0, 5.0);
-  Free(&g, 13.5, 5.0, 16.5, 18.0);
-  return g;
-}
-
-OccupancyGrid Crossing() {  // at (15, 15)
-  OccupancyGrid g = Solid(30.0, 30.0);
-  Free(&g, 2.0, 13.5, 28.0, 16.5);
-  Free(&g, 13.5, 2.0, 16.5, 28.0);
+  Fill(&g, 2.0, 2.5, 28.0, 5.5);
   return g;
 }
 
@@ -100,12 +71,12 @@ OccupancyGrid Crossing() {  // at (15, 15)
 // the left, right and bottom, and two to the top.
 OccupancyGrid RoomWithFiveExits() {
   OccupancyGrid g = Solid(40.0, 40.0);
-  Free(&g, 14.0, 14.0, 26.0, 26.0);
-  Free(&g, 2.0, 18.5, 14.0, 21.5);
-  Free(&g, 26.0, 18.5, 38.0, 21.5);
-  Free(&g, 18.5, 2.0, 21.5, 14.0);
-  Free(&g, 15.0, 26.0, 18.0, 38.0);
-  Free(&g, 22.0, 26.0, 25.0, 38.0);
+  Fill(&g, 14.0, 14.0, 26.0, 26.0);
+  Fill(&g, 2.0, 18.5, 14.0, 21.5);
+  Fill(&g, 26.0, 18.5, 38.0, 21.5);
+  Fill(&g, 18.5, 2.0, 21.5, 14.0);
+  Fill(&g, 15.0, 26.0, 18.0, 38.0);
+  Fill(&g, 22.0, 26.0, 25.0, 38.0);
   return g;
 }
 
@@ -127,7 +98,7 @@ TEST(TurningPointsTest, StraightCorridorHasNone) {
 }
 
 TEST(TurningPointsTest, LCornerIsOneQuarterTurn) {
-  ExpectOneTurn(Turns(LCorner()), TurnType::kQuarter, 1, {18.5, 3.5});
+  ExpectOneTurn(Turns(LCorridor()), TurnType::kQuarter, 1, {18.5, 3.5});
 }
 
 TEST(TurningPointsTest, TJunctionIsOneT) {
@@ -144,9 +115,9 @@ TEST(TurningPointsTest, RoomWithFiveExitsIsOneOther) {
 
 TEST(TurningPointsTest, ZCorridorHasTwoQuarterTurns) {
   OccupancyGrid g = Solid(30.0, 24.0);
-  Free(&g, 2.0, 2.0, 15.0, 5.0);    // along x, to (13.5, 3.5)
-  Free(&g, 12.0, 2.0, 15.0, 20.0);  // up, to (13.5, 18.5)
-  Free(&g, 12.0, 17.0, 28.0, 20.0);
+  Fill(&g, 2.0, 2.0, 15.0, 5.0);    // along x, to (13.5, 3.5)
+  Fill(&g, 12.0, 2.0, 15.0, 20.0);  // up, to (13.5, 18.5)
+  Fill(&g, 12.0, 17.0, 28.0, 20.0);
   const std::vector<TurningPoint> turns = Turns(g);
   ASSERT_EQ(turns.size(), 2u) << Describe(turns);
   for (const TurningPoint& t : turns) EXPECT_EQ(t.type, TurnType::kQuarter) << Describe(turns);
@@ -161,9 +132,9 @@ TEST(TurningPointsTest, ZCorridorHasTwoQuarterTurns) {
 // crosses, not merged into one.
 TEST(TurningPointsTest, TwoCrossingsAPitchApartAreTwoCrosses) {
   OccupancyGrid g = Solid(30.0, 30.0);
-  Free(&g, 13.5, 2.0, 16.5, 28.0);
-  Free(&g, 2.0, 11.85, 28.0, 14.85);
-  Free(&g, 2.0, 15.15, 28.0, 18.15);
+  Fill(&g, 13.5, 2.0, 16.5, 28.0);
+  Fill(&g, 2.0, 11.85, 28.0, 14.85);
+  Fill(&g, 2.0, 15.15, 28.0, 18.15);
   const std::vector<TurningPoint> turns = Turns(g);
   ASSERT_EQ(turns.size(), 2u) << Describe(turns);
   for (const TurningPoint& t : turns) EXPECT_EQ(t.type, TurnType::kCross) << Describe(turns);
