@@ -18,6 +18,7 @@
 #include "guidance/guide.h"
 #include "guidance/nmpc_problem.h"
 #include "guidance/warm_start.h"
+#include "tests/guidance/test_support.h"
 
 namespace {
 
@@ -181,15 +182,7 @@ TEST(AllocationTest, TheCounterSeesNewAndEigenAllocations) {
 }
 
 NmpcInput Input() {
-  NmpcInput in;
-  in.initial << 0.5, 0.2, 0.4, 0.8, 0.1;
-  in.human = {-1.0, 0.0};
-  in.human_yaw = 0.2;
-  in.goal = {4.0, 2.0};
-  in.current = EllipseFromAxes({0.0, 0.0}, 5.0, 2.0, 0.3);
-  in.next = EllipseFromAxes({5.0, 3.0}, 2.0, 6.0, -0.4);
-  in.context_sum = 0.35;
-  return in;
+  return test_support::GenericInput();
 }
 
 TEST(AllocationTest, ProblemEvaluationDoesNotAllocate) {

@@ -67,14 +67,7 @@ std::string RunIpoptDerivativeChecker(int steps, SolveStatus* status) {
   NmpcParams params;
   params.steps = steps;
   NmpcProblem problem(params);
-  NmpcInput in;
-  in.initial << 0.5, 0.2, 0.4, 0.8, 0.1;
-  in.human = {-1.0, 0.0};
-  in.human_yaw = 0.2;
-  in.goal = {4.0, 2.0};
-  in.current = EllipseFromAxes({0.0, 0.0}, 5.0, 2.0, 0.3);
-  in.next = EllipseFromAxes({5.0, 3.0}, 2.0, 6.0, -0.4);
-  in.context_sum = 0.35;
+  const NmpcInput in = test_support::GenericInput();
   problem.SetInput(in, steps / 2);
 
   const std::string log = ::testing::TempDir() + "evacsim_ipopt_derivative_test_" +

@@ -30,4 +30,18 @@ inline NmpcInput LeadInput() {
   return in;
 }
 
+// A generic input: moving, turned, between two distinct rotated ellipses,
+// with context on, so that every cost and constraint term is active.
+inline NmpcInput GenericInput() {
+  NmpcInput in;
+  in.initial << 0.5, 0.2, 0.4, 0.8, 0.1;
+  in.human = {-1.0, 0.0};
+  in.human_yaw = 0.2;
+  in.goal = {4.0, 2.0};
+  in.current = EllipseFromAxes({0.0, 0.0}, 5.0, 2.0, 0.3);
+  in.next = EllipseFromAxes({5.0, 3.0}, 2.0, 6.0, -0.4);
+  in.context_sum = 0.35;
+  return in;
+}
+
 }  // namespace evacsim::guidance::test_support
