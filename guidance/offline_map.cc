@@ -135,18 +135,7 @@ OfflineMap::OfflineMap(const OccupancyGrid& grid, const OfflineMapParams& params
   std::vector<int> parent(m);
   std::iota(parent.begin(), parent.end(), 0);
   std::vector<RouteNode> pairs;
-  for (int i = 0; i < m; ++i) {
-    for (int j = i + 1; j < m; ++j) {
-      if ((ellipses_[i].center - ellipses_[j].center).norm() > reach_[i] + reach_[j]) continue;
-      const Overlap o = TestOverlap(ellipses_[i], ellipses_[j]);
-      if (!o.overlaps) continue;
-      parent[Find(parent, j)] = Find(parent, i);
-      pairs.push_back({o.point, i, j, o.depth});
-    }
-  }
-  // Repair: two 4-adjacent covered cells whose ellipses are apart in the
-  // overlap graph get a small ellipse spanning both cells. It lies inside
-  // their two free squares and holds both centres, so it joins the two.
+  // The overlaps of ellipse i with every earlier one.
   auto add_overlaps = [&](int i) {
     for (int j = 0; j < i; ++j) {
       if ((ellipses_[i].center - ellipses_[j].center).norm() > reach_[i] + reach_[j]) continue;
@@ -156,6 +145,10 @@ OfflineMap::OfflineMap(const OccupancyGrid& grid, const OfflineMapParams& params
       pairs.push_back({o.point, j, i, o.depth});
     }
   };
+  for (int i = 0; i < m; ++i) add_overlaps(i);
+  // Repair: two 4-adjacent covered cells whose ellipses are apart in the
+  // overlap graph get a small ellipse spanning both cells. It lies inside
+  // their two free squares and holds both centres, so it joins the two.
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
       const int p = owner_[size_t(y) * w + x];
@@ -188,8 +181,7 @@ OfflineMap::OfflineMap(const OccupancyGrid& grid, const OfflineMapParams& params
   auto keep = [&](const RouteNode& pair) {
     const int k = int(nodes_.size());
     nodes_.push_back(pair);
-    node_ellipses_.push_back(EllipsesHolding(pair.position));
-    for (int e : node_ellipses_.back()) {
+    for (int e : EllipsesHolding(pair.position)) {
       members[e].push_back(k);
       joined[Find(joined, e)] = Find(joined, pair.ellipse_a);
     }

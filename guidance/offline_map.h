@@ -110,7 +110,6 @@ class OfflineMap {
   std::vector<int> ellipse_component_;  // the free region of each ellipse's centre
   double coverage_ = 0.0;
   std::vector<RouteNode> nodes_;
-  std::vector<std::vector<int>> node_ellipses_;  // every ellipse holding each node
   std::vector<RouteEdge> edges_;
   std::vector<float> dist_;                  // V x V shortest path lengths
   std::vector<std::vector<int>> adjacency_;  // edge indices at each node
