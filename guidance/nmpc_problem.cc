@@ -124,10 +124,6 @@ LocalHess DefectHessian(const Midpoint& m, const State& lambda, double h) {
   return -h / 6.0 * out;
 }
 
-double EllipseLevel(const Ellipse& e, const Eigen::Vector2d& p) {
-  return e.Level(p);
-}
-
 LocalRow MidpointEllipseJacobian(const Midpoint& m, const Ellipse& e) {
   const Eigen::Vector2d grad = 2.0 * e.shape * (m.zc.head<2>() - e.center);
   return grad.transpose() * m.dzc.topRows<2>();
@@ -255,8 +251,8 @@ void NmpcProblem::Constraints(const double* z, double* g) const {
   for (int k = 0; k < steps(); ++k) {
     const Midpoint m = MakeMidpoint(KnotAt(z, k), KnotAt(z, k + 1), h_);
     Eigen::Map<State>{g + kNx * (k + 1)} = Defect(m, h_);
-    g[MidpointEllipseRow(k)] = EllipseLevel(ActiveEllipse(k), m.zc.head<2>());
-    g[KnotEllipseRow(k + 1)] = EllipseLevel(ActiveEllipse(k + 1), m.z1.head<2>());
+    g[MidpointEllipseRow(k)] = ActiveEllipse(k).Level(m.zc.head<2>());
+    g[KnotEllipseRow(k + 1)] = ActiveEllipse(k + 1).Level(m.z1.head<2>());
   }
 }
 
