@@ -300,8 +300,9 @@ Pose2 ReadPose(const Reader& r, const Field& f, const std::string& name) {
 
 void ReadGuidance(const Reader& r, const Field& map, SceneGuidance* g) {
   r.CheckMap(map, "guidance",
-             {"method", "viewpoint_distance", "control_weight", "lookahead", "beta", "c", "gamma",
-              "steps", "horizon", "v_max", "omega_max", "a_max", "alpha_max", "context_sum"});
+             {"method", "viewpoint_distance", "viewpoint_margin", "control_weight", "lookahead",
+              "beta", "c", "gamma", "steps", "horizon", "v_max", "omega_max", "a_max", "alpha_max",
+              "context_sum"});
   if (const Field f = Reader::Get(map, "method")) {
     const std::string text = r.String(f, "guidance.method");
     if (text == "hand-off") r.Fail(f.line, "'guidance.method' hand-off is not supported yet");
@@ -319,6 +320,7 @@ void ReadGuidance(const Reader& r, const Field& map, SceneGuidance* g) {
   };
   get("viewpoint_distance", &p.viewpoint_distance, false);
   get("control_weight", &p.control_weight, false);
+  get("viewpoint_margin", &g->viewpoint_margin_m, false);
   get("lookahead", &g->lookahead_m, true);
   get("beta", &p.beta, false);
   get("c", &p.c, false);
@@ -491,6 +493,7 @@ TrialSetup MakeTrialSetup(const Scene& scene) {
   TrialConfig config;
   config.nmpc = scene.guidance.nmpc;
   config.lookahead_m = scene.guidance.lookahead_m;
+  config.viewpoint_margin_m = scene.guidance.viewpoint_margin_m;
   config.context_sum =
       scene.guidance.method == GuidanceMethod::kContext ? scene.guidance.context_sum : 0.0;
   config.human = scene.human.cone;

@@ -4,7 +4,8 @@
 //   world:    {ellipses: [{center: [x, y], axes: [a, b], angle_deg: 0}, ...]}
 //   goal:     [x, y]
 //   start:    {human: [x, y, yaw], uav: [x, y, yaw]}      (yaw in radians)
-//   guidance: {method: context|no-context, viewpoint_distance, control_weight,
+//   guidance: {method: context|no-context|hand-off, viewpoint_distance,
+//              viewpoint_margin, control_weight,
 //              lookahead, beta, c, gamma, steps, horizon, v_max, omega_max,
 //              a_max, alpha_max, context_sum}
 //   human:    {model: cone, fov_deg, range, speed, stop_distance, scan_rate}
@@ -76,6 +77,7 @@ struct SceneGuidance {
   GuidanceMethod method = GuidanceMethod::kContext;
   guidance::NmpcParams nmpc;
   double lookahead_m = TrialConfig{}.lookahead_m;
+  double viewpoint_margin_m = TrialConfig{}.viewpoint_margin_m;
   double context_sum = TrialConfig{}.context_sum;
 };
 

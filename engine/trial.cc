@@ -19,6 +19,7 @@ void TrialConfig::Validate() const {
     }
   };
   check("guidance.lookahead", lookahead_m, lookahead_m > 0.0);
+  check("guidance.viewpoint_margin", viewpoint_margin_m, viewpoint_margin_m >= 0.0);
   check("guidance.context_sum", context_sum, context_sum >= 0.0);
   check("sim.dt", dt_s, dt_s > 0.0);
   check("sim.max_time", max_time_s, max_time_s > 0.0);
@@ -55,6 +56,22 @@ Eigen::Vector2d RejoinPoint(const World& world, const std::vector<Eigen::Vector2
   return human;
 }
 
+// How far the view from `from` along `yaw` is clear, up to max_m, less
+// margin_m (never below 0). Sight along one ray is monotone, so bisection
+// finds the first wall to within a centimetre.
+double SightReach(const World& world, const Eigen::Vector2d& from, double yaw, double max_m,
+                  double margin_m) {
+  const Eigen::Vector2d dir(std::cos(yaw), std::sin(yaw));
+  const double full = max_m + margin_m;
+  if (world.LineOfSight(from, from + full * dir)) return max_m;
+  double lo = 0.0, hi = full;
+  while (hi - lo > 0.01) {
+    const double mid = 0.5 * (lo + hi);
+    (world.LineOfSight(from, from + mid * dir) ? lo : hi) = mid;
+  }
+  return std::max(0.0, lo - margin_m);
+}
+
 }  // namespace
 
 TrialResult RunTrial(const World& world, const guidance::Route& route, const TrialConfig& config,
@@ -62,7 +79,7 @@ TrialResult RunTrial(const World& world, const guidance::Route& route, const Tri
   config.Validate();
   guidance::Guide guide(config.nmpc, std::move(solver));
   guide.set_warm_start(config.warm_start);
-  guidance::RouteFollower follower(route, config.lookahead_m);
+  guidance::RouteFollower follower(route, config.lookahead_m, config.nmpc.viewpoint_distance);
   ConeHuman human(config.human, config.human_start);
   const auto los = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
     return world.LineOfSight(a, b);
@@ -97,6 +114,8 @@ TrialResult RunTrial(const World& world, const guidance::Route& route, const Tri
     input.human = last_seen.position;
     input.human_yaw = last_seen.yaw;
     input.human_lost = !step.uav_sees_human;
+    input.viewpoint_reach = SightReach(world, last_seen.position, last_seen.yaw,
+                                       config.nmpc.viewpoint_distance, config.viewpoint_margin_m);
     follower.Update(uav.head<2>(), &input);
     const guidance::GuideCommand& cmd = guide.Step(input, config.dt_s);
     step.leg = follower.leg();

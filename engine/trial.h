@@ -19,6 +19,9 @@ namespace evacsim::engine {
 struct TrialConfig {
   guidance::NmpcParams nmpc;
   double lookahead_m = 3.0;  // sequential goal distance (RouteFollower)
+  // The viewpoint stays this far short of the first wall on the human's
+  // sight ray (NmpcInput::viewpoint_reach): the UAV radius plus room to hover.
+  double viewpoint_margin_m = 0.5;
   double context_sum = 0.0;  // sum of P_context in range, when context_at is not set
   // The sum of P_context of the turning points within R of a UAV position
   // (guidance::OfflineMap::ContextSum), evaluated every step; unset: context_sum.

@@ -139,6 +139,11 @@ LocalHess MidpointEllipseHessian(const Midpoint& m, const Ellipse& e, double h) 
 
 }  // namespace
 
+Eigen::Vector2d ViewpointOf(const NmpcInput& in, double r) {
+  return in.human_lost ? in.goal
+                       : Viewpoint(in.human, in.human_yaw, std::min(r, in.viewpoint_reach));
+}
+
 std::string CheckInput(const NmpcInput& in) {
   if (!in.initial.allFinite()) return "NMPC input initial state is not finite";
   if (!in.human.allFinite() || !std::isfinite(in.human_yaw)) {
@@ -147,6 +152,9 @@ std::string CheckInput(const NmpcInput& in) {
   if (!in.goal.allFinite()) return "NMPC input goal is not finite";
   if (in.human_lost && !in.rejoin_point.allFinite()) {
     return "NMPC input rejoin_point is not finite";
+  }
+  if (std::isnan(in.viewpoint_reach) || in.viewpoint_reach < 0.0) {
+    return "NMPC input viewpoint_reach must be >= 0";
   }
   if (!std::isfinite(in.context_sum) || in.context_sum < 0.0) {
     return "NMPC input context_sum must be finite and >= 0";
@@ -174,9 +182,7 @@ NmpcProblem::NmpcProblem(const NmpcParams& params)
 void NmpcProblem::SetInput(const NmpcInput& input, int switch_step) {
   input_ = input;
   switch_step_ = std::clamp(switch_step, 1, steps() + 1);
-  viewpoint_ = input_.human_lost
-                   ? input_.goal
-                   : Viewpoint(input_.human, input_.human_yaw, params_.viewpoint_distance);
+  viewpoint_ = ViewpointOf(input_, params_.viewpoint_distance);
 }
 
 int NmpcProblem::ChooseSwitchStep(const Ellipse& next, const double* z_warm) const {

@@ -22,6 +22,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -49,7 +50,18 @@ struct NmpcInput {
   // hovering at the viewpoint of a stale pose can leave the pair unseen.
   bool human_lost = false;
   Eigen::Vector2d rejoin_point = Eigen::Vector2d::Zero();
+  // How far the human's sight reaches along its heading before a wall (less
+  // a margin); the viewpoint is held at min(r, viewpoint_reach). With r fixed,
+  // a person facing the UAV across an inner corner puts X_h* inside the wall:
+  // the agent cannot get near it, H stays at 1, the goal pull is lost, and
+  // the agent stays pinned within the person's stop distance. Infinity: no
+  // wall is known (the paper's Eq. 1 as written).
+  double viewpoint_reach = std::numeric_limits<double>::infinity();
 };
+
+// X_h* (Eq. 1) at min(r, input.viewpoint_reach); the goal while the human is
+// lost.
+Eigen::Vector2d ViewpointOf(const NmpcInput& input, double r);
 
 // Empty when the input can be solved; otherwise a one-line reason naming the
 // offending field. Allocates only on failure.

@@ -3,10 +3,12 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
+#include <unordered_map>
 
 #include "guidance/distance_transform.h"
 #include "guidance/ellipse_overlap.h"
@@ -40,6 +42,8 @@ void OfflineMapParams::Validate() const {
   check("cover.min_seed_clearance", cover.min_seed_clearance_cells,
         cover.min_seed_clearance_cells >= 1.0);
   check("extra_node_depth", extra_node_depth, extra_node_depth >= 0.0);
+  check("narrow_penalty", narrow_penalty, narrow_penalty >= 0.0);
+  check("wide", wide_m, wide_m > 0.0);
   check("turns.min_spur", turns.min_spur_m, turns.min_spur_m >= 0.0);
   check("turns.min_bend_deg", turns.min_bend_deg, turns.min_bend_deg > 0.0);
   check("turns.simplify", turns.simplify_m, turns.simplify_m > 0.0);
@@ -118,10 +122,10 @@ OfflineMap::OfflineMap(const OccupancyGrid& grid, const OfflineMapParams& params
   for (const Ellipse& e : ellipses_) {
     const Eigen::Vector2i c = grid_.CellOf(e.center);
     ellipse_component_.push_back(free_component_[size_t(c.y()) * w + c.x()]);
-    reach_.push_back(
-        1.0 /
-        std::sqrt(
-            Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(e.shape).eigenvalues().minCoeff()));
+    const Eigen::Vector2d eig =
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(e.shape).eigenvalues();
+    reach_.push_back(1.0 / std::sqrt(eig.minCoeff()));
+    width_.push_back(1.0 / std::sqrt(eig.maxCoeff()));
   }
 
   // 3. Overlaps (Gilitschenski-Hanebeck). Components by union-find over all
@@ -161,6 +165,7 @@ OfflineMap::OfflineMap(const OccupancyGrid& grid, const OfflineMapParams& params
         ellipses_.push_back(EllipseFromAxes(0.5 * (a + b), 0.6 * grid_.resolution,
                                             0.3 * grid_.resolution, dy ? M_PI / 2 : 0.0));
         reach_.push_back(0.6 * grid_.resolution);
+        width_.push_back(0.3 * grid_.resolution);
         ellipse_component_.push_back(free_component_[size_t(y) * w + x]);
         parent.push_back(int(parent.size()));
         add_overlaps(int(ellipses_.size()) - 1);
@@ -211,25 +216,39 @@ OfflineMap::OfflineMap(const OccupancyGrid& grid, const OfflineMapParams& params
   }
 
   // 4. Edges join nodes that lie in a common ellipse (the segment between
-  // them is inside it, so free). Floyd-Warshall on the lengths alone, which
-  // vectorises; paths are read back through the adjacency at query time.
+  // them is inside it, so free), through the widest such ellipse.
+  // Floyd-Warshall on the costs alone, which vectorises; paths are read back
+  // through the adjacency at query time.
   const int v = int(nodes_.size());
   dist_.assign(size_t(v) * v, std::numeric_limits<float>::infinity());
   for (int k = 0; k < v; ++k) dist_[size_t(k) * v + k] = 0.0f;
-  adjacency_.assign(v, {});
+  std::unordered_map<std::uint64_t, int> edge_of;  // node pair -> edge
   for (int e = 0; e < m_all; ++e) {
     const std::vector<int>& mem = members[e];
+    const double narrowness = 1.0 - std::min(width_[e], params_.wide_m) / params_.wide_m;
     for (size_t a = 0; a < mem.size(); ++a) {
       for (size_t b = a + 1; b < mem.size(); ++b) {
-        const int p = mem[a], q = mem[b];
-        float& d = dist_[size_t(p) * v + q];
-        if (!std::isinf(d)) continue;  // joined through an earlier ellipse
-        d = dist_[size_t(q) * v + p] = float((nodes_[p].position - nodes_[q].position).norm());
-        edges_.push_back({p, q, e, d});
-        adjacency_[p].push_back(int(edges_.size()) - 1);
-        adjacency_[q].push_back(int(edges_.size()) - 1);
+        const int p = std::min(mem[a], mem[b]), q = std::max(mem[a], mem[b]);
+        const double length = (nodes_[p].position - nodes_[q].position).norm();
+        const double cost = length * (1.0 + params_.narrow_penalty * narrowness);
+        const auto [it, fresh] =
+            edge_of.try_emplace(std::uint64_t(p) << 32 | q, int(edges_.size()));
+        if (fresh) {
+          edges_.push_back({p, q, e, length, cost});
+        } else if (cost < edges_[it->second].cost) {
+          edges_[it->second].ellipse = e;
+          edges_[it->second].cost = cost;
+        }
       }
     }
+  }
+  adjacency_.assign(v, {});
+  for (int i = 0; i < int(edges_.size()); ++i) {
+    const RouteEdge& edge = edges_[i];
+    dist_[size_t(edge.from) * v + edge.to] = dist_[size_t(edge.to) * v + edge.from] =
+        float(edge.cost);
+    adjacency_[edge.from].push_back(i);
+    adjacency_[edge.to].push_back(i);
   }
   members_ = std::move(members);
   for (int k = 0; k < v; ++k) {
@@ -407,7 +426,7 @@ RouteQuery OfflineMap::Query(const Eigen::Vector2d& start, const Eigen::Vector2d
     for (int ei : adjacency_[at]) {
       const RouteEdge& edge = edges_[ei];
       const int other = edge.from == at ? edge.to : edge.from;
-      const float s = edge.length + dist_[size_t(other) * v + bw] - remaining;
+      const float s = float(edge.cost) + dist_[size_t(other) * v + bw] - remaining;
       if (s < slack) slack = s, hop = other, hop_edge = ei;
     }
     leg_ellipse.push_back(edges_[hop_edge].ellipse);
@@ -420,19 +439,52 @@ RouteQuery OfflineMap::Query(const Eigen::Vector2d& start, const Eigen::Vector2d
   }
   leg_ellipse.push_back(bg->ellipse);
   waypoint.push_back(goal);
+  WidenLegs(start, &leg_ellipse, &waypoint);
   for (size_t k = 0; k < leg_ellipse.size(); ++k) {
-    // Consecutive legs in the same ellipse are one leg.
-    if (!q.route.ellipses.empty() && leg_ellipse[k] == leg_ellipse[k - 1]) {
-      q.route.waypoints.back() = waypoint[k];
-      continue;
-    }
     q.route.ellipses.push_back(ellipses_[leg_ellipse[k]]);
     q.route.waypoints.push_back(waypoint[k]);
   }
   q.status = RouteStatus::kOk;
   q.message.clear();
-  q.length_m = best;
+  q.length_m = 0.0;
+  Eigen::Vector2d from = start;
+  for (const Eigen::Vector2d& w : waypoint) q.length_m += (w - from).norm(), from = w;
   return q;
+}
+
+void OfflineMap::WidenLegs(const Eigen::Vector2d& start, std::vector<int>* leg_ellipse,
+                           std::vector<Eigen::Vector2d>* waypoint) const {
+  // The graph's edge ellipse is merely the first that holds both nodes, often
+  // a sliver along a wall (0.1 m wide in a 3 m corridor), and the NMPC may
+  // only fly inside the leg's ellipse: in a sliver it cannot move aside to the
+  // person's viewpoint. Each leg instead takes the widest ellipse (largest
+  // minor semi-axis) holding both of its ends, which holds the whole segment
+  // as the ellipse is convex; the shared waypoints keep consecutive legs
+  // overlapping. A leg whose ellipse also holds the next leg's end absorbs
+  // that leg: the segment is still inside it, and the route gets shorter.
+  std::vector<int> legs;
+  std::vector<Eigen::Vector2d> points;
+  std::vector<int> from_holders = EllipsesHolding(start);
+  for (size_t k = 0; k < waypoint->size(); ++k) {
+    const std::vector<int> to_holders = EllipsesHolding((*waypoint)[k]);
+    int widest = (*leg_ellipse)[k];
+    for (int e : to_holders) {
+      if (width_[e] > width_[widest] &&
+          std::find(from_holders.begin(), from_holders.end(), e) != from_holders.end()) {
+        widest = e;
+      }
+    }
+    if (!legs.empty() && ellipses_[legs.back()].Contains((*waypoint)[k]) &&
+        width_[legs.back()] >= width_[widest]) {
+      points.back() = (*waypoint)[k];  // the previous leg reaches this end too
+    } else {
+      legs.push_back(widest);
+      points.push_back((*waypoint)[k]);
+    }
+    from_holders = to_holders;
+  }
+  *leg_ellipse = std::move(legs);
+  *waypoint = std::move(points);
 }
 
 double OfflineMap::ContextSum(const Eigen::Vector2d& p, double radius,

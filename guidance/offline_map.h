@@ -24,6 +24,13 @@ struct OfflineMapParams {
   // shorter routes and a slower build (Floyd-Warshall is cubic in the nodes):
   // on depot 0.3 gives 2 370 nodes and 2.1 s, 0.5 gives 1 791 and 1.3 s.
   double extra_node_depth = 0.5;
+  // An edge costs its length times 1 + narrow_penalty (1 - min(b, wide_m) / wide_m),
+  // b the minor semi-axis of the widest ellipse holding it. The NMPC flies
+  // inside the leg's ellipse; pure lengths route along walls through slivers
+  // (0.1 m wide in a 3 m corridor) where the agent cannot step aside to the
+  // person's viewpoint. 0: the paper's plain shortest path.
+  double narrow_penalty = 1.0;
+  double wide_m = 1.0;
   TurnParams turns;
 
   void Validate() const;  // throws std::invalid_argument naming the field
@@ -38,8 +45,9 @@ struct RouteNode {
 
 struct RouteEdge {
   int from = -1, to = -1;
-  int ellipse = -1;  // an ellipse holding both ends: the segment is free
+  int ellipse = -1;  // the widest ellipse holding both ends: the segment is free
   double length = 0.0;
+  double cost = 0.0;  // what the shortest paths add up (OfflineMapParams::narrow_penalty)
 };
 
 enum class RouteStatus {
@@ -97,6 +105,8 @@ class OfflineMap {
 
  private:
   std::vector<int> EllipsesHolding(const Eigen::Vector2d& p) const;
+  void WidenLegs(const Eigen::Vector2d& start, std::vector<int>* leg_ellipse,
+                 std::vector<Eigen::Vector2d>* waypoint) const;
   RouteStatus CheckEnd(const Eigen::Vector2d& p, bool is_start, std::string* message) const;
 
   OccupancyGrid grid_;
@@ -105,13 +115,14 @@ class OfflineMap {
   std::vector<double> clearance_;  // cells
   std::vector<Ellipse> ellipses_;
   std::vector<double> reach_;  // semi-major axis of each ellipse, for pruning
+  std::vector<double> width_;  // semi-minor axis of each ellipse
   std::vector<int> owner_;
   std::vector<int> free_component_;     // per cell: 4-connected free region, -1 if blocked
   std::vector<int> ellipse_component_;  // the free region of each ellipse's centre
   double coverage_ = 0.0;
   std::vector<RouteNode> nodes_;
   std::vector<RouteEdge> edges_;
-  std::vector<float> dist_;                  // V x V shortest path lengths
+  std::vector<float> dist_;                  // V x V shortest path costs
   std::vector<std::vector<int>> adjacency_;  // edge indices at each node
   std::vector<std::vector<int>> members_;    // the nodes inside each ellipse
   // Every overlapping ellipse of each ellipse, with the pair's deepest point.

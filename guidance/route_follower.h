@@ -23,11 +23,18 @@ class RouteFollower {
   // A goal tens of metres away makes d_goal so large that leaving the
   // viewpoint becomes cheaper than leading (DESIGN.md, "pitfall"); a near
   // goal keeps the pull toward the exit comparable to the pull to the human.
+  // viewpoint_distance_m: r of the NMPC, to place the viewpoint (ViewpointOf).
   // Throws std::invalid_argument on an empty or inconsistent route.
-  RouteFollower(Route route, double lookahead_m);
+  RouteFollower(Route route, double lookahead_m, double viewpoint_distance_m);
 
   // Moves on to the next leg once the agent is inside the next ellipse, then
-  // fills input->current, next and goal. While input->human_lost, the agent
+  // fills input->current, next and goal. The pair of ellipses offered must
+  // hold the viewpoint where it can: the leg does not move on while the
+  // viewpoint is only in the current ellipse, and steps back (with the agent
+  // inside the previous ellipse) when the viewpoint is only there. Without
+  // this, a person lagging at an inner corner and facing back along the
+  // route leaves the agent pinned at the far ellipse's edge, within the
+  // person's stop distance, with no way to reach the viewpoint. While input->human_lost, the agent
   // retracts to input->rejoin_point, behind it on the route: the goal is that
   // point once it is in the current ellipse, and until then the waypoint
   // shared with the previous ellipse, which is offered as the next one; the
@@ -41,6 +48,7 @@ class RouteFollower {
  private:
   Route route_;
   double lookahead_m_;
+  double viewpoint_distance_m_;
   int leg_ = 0;
 };
 

@@ -245,7 +245,7 @@ struct FollowerHuman {
 TEST(GuideTest, LeadsTheHumanTheWholeWayAlongALongCorridor) {
   const Route route = CorridorRoute();
   const Eigen::Vector2d exit = route.waypoints.back();
-  RouteFollower follower(route, 3.0);
+  RouteFollower follower(route, 3.0, 2.0);
   Guide guide(NmpcParams{}, MakeTestSolver());
   FollowerHuman human;
   unicycle::State uav;

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -21,31 +22,39 @@ Route ThreeLegs() {
   return r;
 }
 
+// The person 1 m behind the agent, facing it along +x: the viewpoint (r = 2)
+// is 1 m ahead of the agent.
+void Follow(RouteFollower& f, const Eigen::Vector2d& agent, NmpcInput* in) {
+  in->human = agent - Eigen::Vector2d(1.0, 0.0);
+  in->human_yaw = 0.0;
+  f.Update(agent, in);
+}
+
 TEST(RouteFollowerTest, HandsCurrentAndNextEllipsesAndANearGoal) {
-  RouteFollower f(ThreeLegs(), 3.0);
+  RouteFollower f(ThreeLegs(), 3.0, 2.0);
   EXPECT_EQ(f.legs(), 3);
   NmpcInput in;
-  f.Update({1.0, 0.0}, &in);
+  Follow(f, {1.0, 0.0}, &in);
   EXPECT_EQ(f.leg(), 0);
   EXPECT_EQ(in.current.center, Eigen::Vector2d(4.0, 0.0));
   EXPECT_EQ(in.next.center, Eigen::Vector2d(12.0, 0.0));
   // Waypoint 7 m away: the goal is held 3 m ahead toward it.
   EXPECT_NEAR((in.goal - Eigen::Vector2d(4.0, 0.0)).norm(), 0.0, 1e-12);
 
-  f.Update({6.0, 0.0}, &in);  // in ellipse 0 only (ellipse 1 starts at 6.5)
+  Follow(f, {6.0, 0.0}, &in);  // in ellipse 0 only (ellipse 1 starts at 6.5)
   EXPECT_EQ(f.leg(), 0);
   EXPECT_NEAR((in.goal - Eigen::Vector2d(8.0, 0.0)).norm(), 0.0, 1e-12);  // within reach
 
-  f.Update({7.0, 0.0}, &in);  // inside the next ellipse: the next leg
+  Follow(f, {7.0, 0.0}, &in);  // inside the next ellipse: the next leg
   EXPECT_EQ(f.leg(), 1);
   EXPECT_EQ(in.current.center, Eigen::Vector2d(12.0, 0.0));
   EXPECT_EQ(in.next.center, Eigen::Vector2d(20.0, 0.0));
   EXPECT_NEAR((in.goal - Eigen::Vector2d(10.0, 0.0)).norm(), 0.0, 1e-12);
 
-  f.Update({1.0, 0.0}, &in);  // legs never go back
+  Follow(f, {7.0, 0.0}, &in);  // back in ellipse 0 too, but the viewpoint is ahead
   EXPECT_EQ(f.leg(), 1);
 
-  f.Update({21.0, 0.0}, &in);  // the last leg: next is the current one, goal the exit
+  Follow(f, {21.0, 0.0}, &in);  // the last leg: next is the current one, goal the exit
   EXPECT_EQ(f.leg(), 2);
   EXPECT_EQ(in.current.center, in.next.center);
   EXPECT_NEAR((in.goal - Eigen::Vector2d(22.0, 0.0)).norm(), 0.0, 1e-12);
@@ -54,16 +63,16 @@ TEST(RouteFollowerTest, HandsCurrentAndNextEllipsesAndANearGoal) {
 TEST(RouteFollowerTest, SkipsLegsWhenSeveralEllipsesContainTheAgent) {
   Route r = ThreeLegs();
   r.ellipses[1] = EllipseFromAxes({12.0, 0.0}, 20.0, 1.5);  // covers all of ellipse 0's axis
-  RouteFollower f(r, 3.0);
+  RouteFollower f(r, 3.0, 2.0);
   NmpcInput in;
-  f.Update({15.0, 0.0}, &in);  // inside ellipses 1 and 2
+  Follow(f, {15.0, 0.0}, &in);  // inside ellipses 1 and 2
   EXPECT_EQ(f.leg(), 2);
 }
 
 TEST(RouteFollowerTest, RetractsTowardTheRejoinPointWhileTheHumanIsLost) {
-  RouteFollower f(ThreeLegs(), 3.0);
+  RouteFollower f(ThreeLegs(), 3.0, 2.0);
   NmpcInput in;
-  f.Update({7.0, 0.0}, &in);
+  Follow(f, {7.0, 0.0}, &in);
   ASSERT_EQ(f.leg(), 1);
   in.human_lost = true;
   in.rejoin_point = {2.0, 0.0};  // in ellipse 0 only
@@ -77,30 +86,59 @@ TEST(RouteFollowerTest, RetractsTowardTheRejoinPointWhileTheHumanIsLost) {
   EXPECT_EQ(in.current.center, Eigen::Vector2d(4.0, 0.0));
   EXPECT_NEAR((in.goal - Eigen::Vector2d(5.0, 0.0)).norm(), 0.0, 1e-12);  // 3 m toward (2, 0)
   in.human_lost = false;  // sight regained: on along the route
-  f.Update({8.0, 0.0}, &in);
+  Follow(f, {8.0, 0.0}, &in);
   EXPECT_EQ(f.leg(), 1);
   EXPECT_EQ(in.next.center, Eigen::Vector2d(20.0, 0.0));
 }
 
+TEST(RouteFollowerTest, KeepsTheViewpointInTheEllipsesItOffers) {
+  RouteFollower f(ThreeLegs(), 3.0, 2.0);
+  NmpcInput in;
+  // The agent is in ellipses 0 and 1, but the person lags: the viewpoint
+  // (5, 0) is in ellipse 0 only, so the leg holds.
+  in.human = {3.0, 0.0};
+  in.human_yaw = 0.0;
+  f.Update({7.0, 0.0}, &in);
+  EXPECT_EQ(f.leg(), 0);
+  EXPECT_EQ(in.current.center, Eigen::Vector2d(4.0, 0.0));
+  in.human = {6.0, 0.0};  // viewpoint (8, 0), in both: on to leg 1
+  f.Update({7.0, 0.0}, &in);
+  EXPECT_EQ(f.leg(), 1);
+  in.human = {3.0, 0.0};  // the person turns back: viewpoint (1, 0), in ellipse 0 only
+  in.human_yaw = M_PI;
+  f.Update({7.0, 0.0}, &in);
+  EXPECT_EQ(f.leg(), 0);
+  f.Update({10.0, 0.0}, &in);  // not inside ellipse 0 any more: no leg to step back to
+  in.human = {9.0, 0.0};
+  in.human_yaw = 0.0;
+  f.Update({10.0, 0.0}, &in);
+  EXPECT_EQ(f.leg(), 1);
+  // A viewpoint clipped short by a wall (viewpoint_reach) is where it counts.
+  in.human = {3.0, 0.0};
+  in.viewpoint_reach = 0.5;  // viewpoint (3.5, 0), in ellipse 0 only
+  f.Update({7.0, 0.0}, &in);
+  EXPECT_EQ(f.leg(), 0);
+}
+
 TEST(RouteFollowerTest, RejectsBadRoutes) {
-  EXPECT_THROW(RouteFollower(Route{}, 3.0), std::invalid_argument);
+  EXPECT_THROW(RouteFollower(Route{}, 3.0, 2.0), std::invalid_argument);
   Route r = ThreeLegs();
   r.waypoints.pop_back();
-  EXPECT_THROW(RouteFollower(r, 3.0), std::invalid_argument);
-  EXPECT_THROW(RouteFollower(ThreeLegs(), 0.0), std::invalid_argument);
-  EXPECT_THROW(RouteFollower(ThreeLegs(), std::numeric_limits<double>::quiet_NaN()),
+  EXPECT_THROW(RouteFollower(r, 3.0, 2.0), std::invalid_argument);
+  EXPECT_THROW(RouteFollower(ThreeLegs(), 0.0, 2.0), std::invalid_argument);
+  EXPECT_THROW(RouteFollower(ThreeLegs(), std::numeric_limits<double>::quiet_NaN(), 2.0),
                std::invalid_argument);
   r = ThreeLegs();
   r.ellipses[1].shape(0, 0) = -1.0;
   try {
-    RouteFollower f(r, 3.0);
+    RouteFollower f(r, 3.0, 2.0);
     ADD_FAILURE() << "a bad ellipse was accepted";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("route ellipse 1"), std::string::npos) << e.what();
   }
   r = ThreeLegs();
   r.waypoints[2].x() = std::numeric_limits<double>::infinity();
-  EXPECT_THROW(RouteFollower(r, 3.0), std::invalid_argument);
+  EXPECT_THROW(RouteFollower(r, 3.0, 2.0), std::invalid_argument);
 }
 
 }  // namespace
