@@ -51,8 +51,10 @@ target_compile_options(evacsim_guidance PRIVATE ${EVACSIM_WARNINGS})
 # engine: worlds, agents, trial loop, metrics, recording.
 add_library(evacsim_engine STATIC
   engine/atomic_file.cc
+  engine/geodesic.cc
   engine/cone_human.cc
   engine/ellipse_world.cc
+  engine/evaluation.cc
   engine/grid_world.cc
   engine/handoff.cc
   engine/map_generators.cc
@@ -63,6 +65,7 @@ add_library(evacsim_engine STATIC
   engine/raster.cc
   engine/scene.cc
   engine/trajectory_log.cc
+  engine/trial_picture.cc
   engine/trial.cc)
 target_link_libraries(evacsim_engine PUBLIC evacsim_guidance yaml-cpp nlohmann_json::nlohmann_json)
 target_link_libraries(evacsim_engine PRIVATE ZLIB::ZLIB)  # PNG output

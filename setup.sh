@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # evacsim set-up on Debian 12: installs the missing packages (only those),
 # configures and builds, then either runs the default scene or the tests.
-#   ./setup.sh run    build evacsim and run scenes/open_area.yaml into out/
+#   ./setup.sh run    build evacsim and run scenes/simple.yaml into out/ (with a video)
 #   ./setup.sh test   build everything and pass the whole test suite
 set -euo pipefail
 
@@ -15,6 +15,7 @@ packages=(
   libblas-dev liblapack-dev  # ipopt.pc links -llapack -lblas; the -dev package does not pull them
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   zlib1g-dev                 # PNG output
+  ffmpeg                     # evacsim run --video
   libgtest-dev libgmock-dev  # configure reads tests/ in both modes
 )
 missing=()
@@ -38,7 +39,7 @@ export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=1
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
 if [[ "$mode" == run ]]; then
   cmake --build build --target evacsim -j "$jobs"
-  ./build/evacsim run scenes/open_area.yaml --out out
+  ./build/evacsim run scenes/simple.yaml --out out --video out/run.mp4
 else
   cmake --build build -j "$jobs"
   ctest --test-dir build --output-on-failure -j "$jobs"

@@ -38,8 +38,11 @@ ordered_json GraphJson(const guidance::OfflineMap& map, const guidance::RouteQue
   }
   j["edges"] = ordered_json::array();
   for (const guidance::RouteEdge& e : map.edges()) {
-    j["edges"].push_back(
-        {{"from", e.from}, {"to", e.to}, {"ellipse", e.ellipse}, {"length", e.length}, {"cost", e.cost}});
+    j["edges"].push_back({{"from", e.from},
+                          {"to", e.to},
+                          {"ellipse", e.ellipse},
+                          {"length", e.length},
+                          {"cost", e.cost}});
   }
   if (route != nullptr) {
     ordered_json legs = ordered_json::array();

@@ -9,12 +9,14 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <initializer_list>
 #include <limits>
 #include <queue>
 #include <set>
 #include <sstream>
 
+#include "engine/geodesic.h"
 #include "engine/grid_world.h"
 #include "engine/map_server.h"
 #include "guidance/ellipse_overlap.h"
@@ -446,51 +448,79 @@ bool BuildEllipseRoute(const std::vector<guidance::Ellipse>& ellipses, const Eig
 
 namespace {
 
-// A map world: the offline map of the map_server map, the route over it and
-// the grid world; with the context method, P_context within R of the UAV.
-template <typename Fail>
-TrialSetup MakeMapSetup(const Scene& scene, TrialConfig config, const Fail& fail) {
-  const fs::path path = scene.Resolve(scene.world.map);
-  std::shared_ptr<guidance::OfflineMap> map;
-  try {
-    map = std::make_shared<guidance::OfflineMap>(LoadMapServerMap(path),
-                                                 guidance::OfflineMapParams{});
-  } catch (const std::exception& e) {  // MapError names the map file
-    throw fail(scene.world.map_line, "world.map: " + std::string(e.what()));
-  }
-  const auto route_from = [&](const Eigen::Vector2d& start, int start_line, const char* who) {
-    guidance::RouteQuery q = map->Query(start, scene.goal);
-    if (q.status != guidance::RouteStatus::kOk) {
-      const bool goal_bad = q.status == guidance::RouteStatus::kGoalBlocked ||
-                            q.status == guidance::RouteStatus::kGoalOutsideMap;
-      throw fail(goal_bad ? scene.lines.goal : start_line, std::string(who) + ": " + q.message);
-    }
-    return q;
+// Builds a SceneError "FILE[:LINE]: problem" for the scene.
+using Fail = std::function<SceneError(int line, const std::string& problem)>;
+Fail SceneFail(const Scene& scene) {
+  const std::string file = scene.file.empty() ? std::string("scene") : scene.file;
+  return [file](int line, const std::string& problem) {
+    return SceneError(file + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": " +
+                      problem);
   };
-  const guidance::RouteQuery route =
-      route_from(scene.uav_start.position, scene.lines.uav_start, "start.uav");
-  const guidance::RouteQuery human =
-      route_from(scene.human_start.position, scene.lines.human_start, "start.human");
-  if (scene.guidance.method == GuidanceMethod::kContext) {
-    config.context_at = [map](const Eigen::Vector2d& p) {
-      return map->ContextSum(p, guidance::kContextRadiusM, guidance::kContextWeights);
-    };
+}
+
+// The ellipses' union as cells of `resolution`, over their bounding box.
+guidance::OccupancyGrid RasterizeEllipses(const EllipseWorld& world, double resolution) {
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector2d hi = -lo;
+  for (const guidance::Ellipse& e : world.ellipses()) {
+    // The half extents of {d : d' S d <= 1} along x and y: sqrt(diag(S^-1)).
+    const Eigen::Vector2d half = e.shape.inverse().diagonal().cwiseSqrt();
+    lo = lo.cwiseMin(e.center - half);
+    hi = hi.cwiseMax(e.center + half);
   }
-  auto world = std::make_shared<GridWorld>(map->grid(), map->blocked());
-  std::vector<Eigen::Vector2d> human_path = {scene.human_start.position};
-  human_path.insert(human_path.end(), human.route.waypoints.begin(), human.route.waypoints.end());
-  return TrialSetup{world, map, route.route, human_path, config};
+  lo.array() -= resolution;
+  hi.array() += resolution;
+  const Eigen::Vector2i size = ((hi - lo) / resolution).array().ceil().cast<int>();
+  guidance::OccupancyGrid grid(size.x(), size.y(), resolution, lo,
+                               guidance::OccupancyGrid::kOccupied);
+  for (int y = 0; y < grid.height; ++y) {
+    for (int x = 0; x < grid.width; ++x) {
+      if (world.IsFree(grid.CellCenter(x, y))) grid.at(x, y) = guidance::OccupancyGrid::kFree;
+    }
+  }
+  return grid;
 }
 
 }  // namespace
 
-TrialSetup MakeTrialSetup(const Scene& scene) {
-  const std::string file = scene.file.empty() ? std::string("scene") : scene.file;
-  const auto fail = [&](int line, const std::string& problem) -> SceneError {
-    return SceneError(file + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": " +
-                      problem);
-  };
-  TrialConfig config;
+WorldModel BuildWorldModel(const Scene& scene) {
+  const Fail fail = SceneFail(scene);
+  WorldModel model;
+  if (scene.world.kind == WorldKind::kMap) {
+    std::shared_ptr<guidance::OfflineMap> map;
+    try {
+      map = std::make_shared<guidance::OfflineMap>(LoadMapServerMap(scene.Resolve(scene.world.map)),
+                                                   guidance::OfflineMapParams{});
+    } catch (const std::exception& e) {  // MapError names the map file
+      throw fail(scene.world.map_line, "world.map: " + std::string(e.what()));
+    }
+    model.world = std::make_shared<GridWorld>(map->grid(), map->blocked());
+    model.grid = std::shared_ptr<const guidance::OccupancyGrid>(map, &map->grid());
+    model.ellipses = map->ellipses();
+    model.map = std::move(map);
+    return model;
+  }
+  for (size_t i = 0; i < scene.world.ellipses.size(); ++i) {
+    const EllipseSpec& s = scene.world.ellipses[i];
+    try {
+      model.ellipses.push_back(
+          guidance::EllipseFromAxes(s.center, s.axes.x(), s.axes.y(), s.angle_deg * M_PI / 180.0));
+    } catch (const std::invalid_argument& e) {
+      throw fail(s.line, "world.ellipses[" + std::to_string(i) + "]: " + e.what());
+    }
+  }
+  if (model.ellipses.empty()) throw fail(0, "the world has no free-space ellipse");
+  const auto world = std::make_shared<EllipseWorld>(model.ellipses);
+  model.grid = std::make_shared<guidance::OccupancyGrid>(RasterizeEllipses(*world, 0.05));
+  model.world = world;
+  return model;
+}
+
+TrialSetup MakeTrialSetup(const Scene& scene, const WorldModel& model) {
+  const Fail fail = SceneFail(scene);
+  TrialSetup setup;
+  static_cast<WorldModel&>(setup) = model;
+  TrialConfig& config = setup.config;
   config.nmpc = scene.guidance.nmpc;
   config.lookahead_m = scene.guidance.lookahead_m;
   config.viewpoint_margin_m = scene.guidance.viewpoint_margin_m;
@@ -508,45 +538,56 @@ TrialSetup MakeTrialSetup(const Scene& scene) {
   } catch (const std::invalid_argument& e) {
     throw fail(0, e.what());
   }
-  if (scene.world.kind == WorldKind::kMap) return MakeMapSetup(scene, config, fail);
 
-  std::vector<guidance::Ellipse> ellipses;
-  for (size_t i = 0; i < scene.world.ellipses.size(); ++i) {
-    const EllipseSpec& s = scene.world.ellipses[i];
-    try {
-      ellipses.push_back(
-          guidance::EllipseFromAxes(s.center, s.axes.x(), s.axes.y(), s.angle_deg * M_PI / 180.0));
-    } catch (const std::invalid_argument& e) {
-      throw fail(s.line, "world.ellipses[" + std::to_string(i) + "]: " + e.what());
+  std::vector<Eigen::Vector2d> from_human;
+  if (const auto& map = model.map) {
+    const auto route_from = [&](const Eigen::Vector2d& start, int start_line, const char* who) {
+      guidance::RouteQuery q = map->Query(start, scene.goal);
+      if (q.status != guidance::RouteStatus::kOk) {
+        const bool goal_bad = q.status == guidance::RouteStatus::kGoalBlocked ||
+                              q.status == guidance::RouteStatus::kGoalOutsideMap;
+        throw fail(goal_bad ? scene.lines.goal : start_line, std::string(who) + ": " + q.message);
+      }
+      return q.route;
+    };
+    setup.route = route_from(scene.uav_start.position, scene.lines.uav_start, "start.uav");
+    from_human =
+        route_from(scene.human_start.position, scene.lines.human_start, "start.human").waypoints;
+    if (scene.guidance.method == GuidanceMethod::kContext) {
+      config.context_at = [map](const Eigen::Vector2d& p) {
+        return map->ContextSum(p, guidance::kContextRadiusM, guidance::kContextWeights);
+      };
     }
+  } else {
+    const auto require_free = [&](const Eigen::Vector2d& p, const char* name, int line) {
+      if (!model.world->IsFree(p)) {
+        throw fail(line, std::string(name) + " " + Format(p) +
+                             " is outside the free space (in no world ellipse)");
+      }
+    };
+    require_free(scene.uav_start.position, "start.uav", scene.lines.uav_start);
+    require_free(scene.human_start.position, "start.human", scene.lines.human_start);
+    require_free(scene.goal, "goal", scene.lines.goal);
+    const auto route_from = [&](const Eigen::Vector2d& start, const char* who) {
+      guidance::Route route;
+      if (!BuildEllipseRoute(model.ellipses, start, scene.goal, &route)) {
+        throw fail(scene.lines.goal, "goal " + Format(scene.goal) + " cannot be reached from " +
+                                         who +
+                                         ": no chain of overlapping world ellipses joins them");
+      }
+      return route;
+    };
+    setup.route = route_from(scene.uav_start.position, "start.uav");
+    from_human = route_from(scene.human_start.position, "start.human").waypoints;
   }
-  if (ellipses.empty()) throw fail(0, "the world has no free-space ellipse");
-  const auto world = std::make_shared<EllipseWorld>(ellipses);
+  setup.human_path = {scene.human_start.position};
+  setup.human_path.insert(setup.human_path.end(), from_human.begin(), from_human.end());
+  setup.geodesic_m = GridGeodesic(*model.grid, scene.human_start.position, scene.goal);
+  return setup;
+}
 
-  const auto require_free = [&](const Eigen::Vector2d& p, const char* name, int line) {
-    if (!world->IsFree(p)) {
-      throw fail(line, std::string(name) + " " + Format(p) +
-                           " is outside the free space (in no world ellipse)");
-    }
-  };
-  require_free(scene.uav_start.position, "start.uav", scene.lines.uav_start);
-  require_free(scene.human_start.position, "start.human", scene.lines.human_start);
-  require_free(scene.goal, "goal", scene.lines.goal);
-  guidance::Route route;
-  if (!BuildEllipseRoute(ellipses, scene.uav_start.position, scene.goal, &route)) {
-    throw fail(scene.lines.goal, "goal " + Format(scene.goal) +
-                                     " cannot be reached from start.uav: no chain of "
-                                     "overlapping world ellipses joins them");
-  }
-  guidance::Route from_human;
-  if (!BuildEllipseRoute(ellipses, scene.human_start.position, scene.goal, &from_human)) {
-    throw fail(scene.lines.goal, "goal " + Format(scene.goal) +
-                                     " cannot be reached from start.human: no chain of "
-                                     "overlapping world ellipses joins them");
-  }
-  std::vector<Eigen::Vector2d> human_path = {scene.human_start.position};
-  human_path.insert(human_path.end(), from_human.waypoints.begin(), from_human.waypoints.end());
-  return TrialSetup{world, nullptr, std::move(route), human_path, config};
+TrialSetup MakeTrialSetup(const Scene& scene) {
+  return MakeTrialSetup(scene, BuildWorldModel(scene));
 }
 
 Scene ParseScene(const std::string& yaml, const fs::path& file) {

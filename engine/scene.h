@@ -121,22 +121,39 @@ Scene LoadScene(const std::filesystem::path& file);
 // The same from YAML text; `file` names it in messages and sets base_dir.
 Scene ParseScene(const std::string& yaml, const std::filesystem::path& file);
 
-// What RunTrial takes.
-struct TrialSetup {
+// The part of a trial's set-up that does not depend on the starts: built once
+// per scene and shared by every trial of a sweep (the offline map takes about
+// a second to build).
+struct WorldModel {
   std::shared_ptr<const World> world;
   std::shared_ptr<const guidance::OfflineMap> map;  // map worlds only
-  guidance::Route route;                            // the UAV's, from its start
-  std::vector<Eigen::Vector2d> human_path;          // start.human, the waypoints, the exit
-  TrialConfig config;
+  // The person's free space as cells, for the geodesic and the pictures: the
+  // map itself, or the ellipses rasterised at 5 cm.
+  std::shared_ptr<const guidance::OccupancyGrid> grid;
+  std::vector<guidance::Ellipse> ellipses;  // the free-space ellipses, either kind
 };
 
-// Builds the world, the route from the UAV start to the goal and the trial
-// configuration. An ellipse world routes with BuildEllipseRoute; a map world
-// builds the offline map (ellipses, route graph, turning points), routes over
-// it, and with the context method sums P_context within R of the UAV each
-// step. Throws SceneError naming the scene file when the map cannot be read,
-// a start or the goal is outside the free space or in an obstacle, the goal
-// cannot be reached, or a parameter is invalid.
+// Builds the world of a scene. Throws SceneError naming the scene file when
+// the map cannot be read or an ellipse is malformed.
+WorldModel BuildWorldModel(const Scene& scene);
+
+// What RunTrial takes.
+struct TrialSetup : WorldModel {
+  guidance::Route route;                    // the UAV's, from its start
+  std::vector<Eigen::Vector2d> human_path;  // start.human, the waypoints, the exit
+  TrialConfig config;
+  double geodesic_m = 0.0;  // GridGeodesic from start.human to the exit
+};
+
+// The route from the UAV start to the goal, the person's path, the geodesic
+// and the trial configuration, in `model` (BuildWorldModel of this scene's
+// world). An ellipse world routes with BuildEllipseRoute; a map world routes
+// over the offline map, and with the context method sums P_context within R
+// of the UAV each step. Throws SceneError naming the scene file when a start
+// or the goal is outside the free space or in an obstacle, the goal cannot be
+// reached, or a parameter is invalid.
+TrialSetup MakeTrialSetup(const Scene& scene, const WorldModel& model);
+// Both steps.
 TrialSetup MakeTrialSetup(const Scene& scene);
 
 // The route through a union of ellipses from `start` to `goal`: the chain of

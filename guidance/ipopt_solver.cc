@@ -5,6 +5,7 @@
 #include <IpTNLP.hpp>
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <exception>
 #include <stdexcept>
@@ -222,10 +223,14 @@ class IpoptSolver : public NmpcSolver {
       o->SetIntegerValue("max_iter", settings_.max_iter);
       o->SetNumericValue("mu_init", 0.1);
     }
-    tnlp_->Bind(&problem, &start, result,
-                std::chrono::steady_clock::now() +
-                    std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                        std::chrono::duration<double>(settings_.max_wall_s)));
+    // An infinite limit is none: simulated runs use it, so that a result does
+    // not depend on the machine's load.
+    const auto deadline = std::isfinite(settings_.max_wall_s)
+                              ? std::chrono::steady_clock::now() +
+                                    std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                        std::chrono::duration<double>(settings_.max_wall_s))
+                              : std::chrono::steady_clock::time_point::max();
+    tnlp_->Bind(&problem, &start, result, deadline);
     // The structure (sizes, patterns) is fixed per problem, so after the first
     // solve Ipopt re-uses its NLP objects instead of building them anew.
     const bool same_structure = structured_for_ == &problem && n_ == problem.num_variables() &&

@@ -31,7 +31,7 @@ struct IpoptSettings {
   double constr_viol_tol = 1e-6;  // metres / level units: far below any margin
   int max_iter = 150;             // a cold start
   int warm_max_iter = 60;         // a warm start that needs more is retried cold
-  double max_wall_s = 0.5;        // a solve that takes longer is a failure (wall clock)
+  double max_wall_s = 0.5;        // a solve that takes longer is a failure (wall clock); inf: none
   double warm_mu_init = 1e-4;     // barrier parameter of a warm start
   double warm_bound_push = 1e-5;  // how far a warm start is pushed off bounds
   // MUMPS on our tiny fronts: AMD ordering and a small workspace margin

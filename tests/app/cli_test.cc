@@ -27,6 +27,7 @@ using evacsim::testing::Lines;
 using evacsim::testing::Output;
 using evacsim::testing::Quote;
 using evacsim::testing::ReadText;
+using evacsim::testing::RunCommand;
 using evacsim::testing::TempDir;
 
 TEST(Cli, HelpPrintsUsageAndExitsZero) {
@@ -41,7 +42,8 @@ TEST(Cli, RunHelpShowsTheDefaults) {
   const Output o = Evacsim("run --help");
   EXPECT_EQ(o.exit_code, 0) << o.err;
   EXPECT_THAT(o.out, HasSubstr("Usage:"));
-  EXPECT_THAT(o.out, HasSubstr("=scenes/open_area.yaml"));
+  EXPECT_THAT(o.out, HasSubstr("=scenes/simple.yaml"));
+  EXPECT_THAT(o.out, HasSubstr("--video"));
   EXPECT_THAT(o.out, HasSubstr("--out TEXT=out"));
   EXPECT_THAT(o.out, HasSubstr("--seed"));
   EXPECT_THAT(o.out, HasSubstr("--method"));
@@ -72,12 +74,12 @@ TEST(Cli, BadMethodFailsWithOneLine) {
   EXPECT_THAT(o.err, HasSubstr("greedy"));
 }
 
-TEST(Cli, RunOnTheDefaultSceneWritesTrajectoryAndSummary) {
+TEST(Cli, RunOnTheDefaultSceneWritesTrajectoryPictureAndSummary) {
   const TempDir dir;
   const fs::path out = dir / "run1";
   const Output o = Evacsim("run --out " + Quote(out.string()));
   ASSERT_EQ(o.exit_code, 0) << o.err;
-  EXPECT_THAT(o.err, HasSubstr("evacsim run: scene scenes/open_area.yaml seed 0"));
+  EXPECT_THAT(o.err, HasSubstr("evacsim run: scene scenes/simple.yaml seed 1"));
 
   const std::vector<std::string> csv = Lines(ReadText(out / "trajectory.csv"));
   ASSERT_GT(csv.size(), 100u);
@@ -86,17 +88,27 @@ TEST(Cli, RunOnTheDefaultSceneWritesTrajectoryAndSummary) {
             "solve_status,solve_ms,iterations");
 
   const nlohmann::json summary = nlohmann::json::parse(ReadText(out / "summary.json"));
-  EXPECT_EQ(summary.at("scene"), "scenes/open_area.yaml");
+  EXPECT_EQ(summary.at("scene"), "scenes/simple.yaml");
   EXPECT_EQ(summary.at("method"), "context");
-  EXPECT_EQ(summary.at("seed"), 0);
+  EXPECT_EQ(summary.at("seed"), 1);
   EXPECT_EQ(summary.at("reached"), true);
   EXPECT_GT(summary.at("attention_rate").get<double>(), 0.8);
   EXPECT_EQ(summary.at("collisions"), 0);
   EXPECT_EQ(summary.at("steps").get<size_t>(), csv.size() - 1);
+  // The office's exit is 56 m away as the crow flies; the corridors make the
+  // walk longer, and no walk beats the geodesic at 1 m/s (less the 1 m exit
+  // radius).
+  const double geodesic = summary.at("geodesic_m").get<double>();
+  EXPECT_GT(geodesic, 56.0);
+  EXPECT_LT(geodesic, 80.0);
+  EXPECT_NEAR(summary.at("tmt_ratio").get<double>(), summary.at("tmt_s").get<double>() / geodesic,
+              1e-9);
+  EXPECT_GT(summary.at("tmt_ratio").get<double>(), (geodesic - 1.0) / geodesic);
   for (const char* key :
        {"tmt_s", "mpc_median_ms", "mpc_p95_ms", "solves", "fallbacks", "brakes"}) {
     EXPECT_TRUE(summary.contains(key)) << key;
   }
+  EXPECT_EQ(ReadText(out / "trajectory.png").substr(0, 8), "\x89PNG\r\n\x1a\n");
   // The last line of stdout is the same summary, on one line.
   const std::vector<std::string> lines = Lines(o.out);
   ASSERT_FALSE(lines.empty());
@@ -105,7 +117,7 @@ TEST(Cli, RunOnTheDefaultSceneWritesTrajectoryAndSummary) {
   std::vector<std::string> names;
   for (const auto& e : fs::directory_iterator(out)) names.push_back(e.path().filename().string());
   std::sort(names.begin(), names.end());
-  EXPECT_EQ(names, (std::vector<std::string>{"summary.json", "trajectory.csv"}));
+  EXPECT_EQ(names, (std::vector<std::string>{"summary.json", "trajectory.csv", "trajectory.png"}));
 }
 
 // A short scene in a temp folder, for the flags and the failures.
@@ -142,7 +154,8 @@ TEST(Cli, SeedAndMethodFlagsOverrideTheScene) {
 TEST(Cli, HandoffRunsWithoutAGuideAndHasNoAttentionRate) {
   const TempDir dir;
   const fs::path out = dir / "o";
-  const Output o = Evacsim("run --method hand-off --out " + Quote(out.string()));
+  const Output o =
+      Evacsim("run scenes/open_area.yaml --method hand-off --out " + Quote(out.string()));
   ASSERT_EQ(o.exit_code, 0) << o.err;
   const nlohmann::json summary = nlohmann::json::parse(ReadText(out / "summary.json"));
   EXPECT_EQ(summary.at("method"), "hand-off");
@@ -152,6 +165,68 @@ TEST(Cli, HandoffRunsWithoutAGuideAndHasNoAttentionRate) {
   // 29 m of path at 1 m/s with noise: about half a minute.
   EXPECT_GT(summary.at("tmt_s").get<double>(), 20.0);
   EXPECT_LT(summary.at("tmt_s").get<double>(), 60.0);
+}
+
+// ffprobe's count of the video frames of `file`, or -1.
+int VideoFrames(const fs::path& file) {
+  const Output o = RunCommand(
+      "ffprobe -v error -count_frames -select_streams v:0 "
+      "-show_entries stream=nb_read_frames,codec_name -of csv=p=0 " +
+      Quote(file.string()));
+  if (o.exit_code != 0) return -1;
+  EXPECT_THAT(o.out, HasSubstr("h264"));
+  const size_t comma = o.out.find(',');
+  return comma == std::string::npos ? -1 : std::stoi(o.out.substr(comma + 1));
+}
+
+TEST(Cli, VideoHasOneFrameAStep) {
+  const TempDir dir;
+  const std::string scene = WriteShortScene(dir);
+  const fs::path out = dir / "o";
+  const fs::path video = dir / "videos" / "run.mp4";  // its folder is made
+  const Output o = Evacsim("run " + Quote(scene) + " --out " + Quote(out.string()) + " --video " +
+                           Quote(video.string()) + " --video-size 320");
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  const nlohmann::json summary = nlohmann::json::parse(ReadText(out / "summary.json"));
+  EXPECT_EQ(VideoFrames(video), summary.at("steps").get<int>());
+  // No temporary is left beside it.
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(video.parent_path())) {
+    names.push_back(e.path().filename().string());
+  }
+  EXPECT_EQ(names, std::vector<std::string>{"run.mp4"});
+}
+
+TEST(Cli, VideoThatCannotBeWrittenFailsAndLeavesNothing) {
+  const TempDir dir;
+  const std::string scene = WriteShortScene(dir);
+  const fs::path out = dir / "o";
+  // A folder where the file should be: refused before the run.
+  fs::create_directories(dir / "v" / "run.mp4");
+  const Output o = Evacsim("run " + Quote(scene) + " --out " + Quote(out.string()) + " --video " +
+                           Quote((dir / "v" / "run.mp4").string()));
+  ExpectOneLineError(o);
+  EXPECT_THAT(o.err, HasSubstr("run.mp4: is a folder"));
+  EXPECT_FALSE(fs::exists(out / "summary.json"));
+  const Output bad = Evacsim("run " + Quote(scene) + " --video-speed 0 --out " +
+                             Quote(out.string()) + " --video " + Quote((dir / "x.mp4").string()));
+  ExpectOneLineError(bad);
+  EXPECT_THAT(bad.err, HasSubstr("video speed"));
+  // Without ffmpeg on the PATH the run fails at the video, after the
+  // progress line, and writes none of its files.
+  const Output no_ffmpeg =
+      RunCommand("PATH=/nonexistent " + Quote(EVACSIM_BINARY) + " run " + Quote(scene) + " --out " +
+                 Quote(out.string()) + " --video " + Quote((dir / "y.mp4").string()));
+  EXPECT_NE(no_ffmpeg.exit_code, 0);
+  const std::vector<std::string> lines = Lines(no_ffmpeg.err);
+  ASSERT_FALSE(lines.empty());
+  EXPECT_THAT(lines.back(), StartsWith("evacsim: "));
+  EXPECT_THAT(lines.back(), HasSubstr("y.mp4: cannot run ffmpeg"));
+  EXPECT_FALSE(fs::exists(out / "summary.json"));
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir.path())) names.push_back(e.path().filename());
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(names, (std::vector<std::string>{"o", "short.yaml", "v"}));
 }
 
 TEST(Cli, SceneWithAnUnknownKeyFailsAndWritesNothing) {

@@ -31,11 +31,11 @@ struct Output {
   std::string out, err;
 };
 
-// Runs `evacsim ARGS` in the source folder (where scenes/ is).
-inline Output Evacsim(const std::string& args) {
+// Runs a shell command line in the source folder (where scenes/ is).
+inline Output RunCommand(const std::string& line) {
   const TempDir capture;
-  const std::string command = "cd " + Quote(EVACSIM_SOURCE_DIR) + " && " + Quote(EVACSIM_BINARY) +
-                              " " + args + " >" + Quote((capture / "out").string()) + " 2>" +
+  const std::string command = "cd " + Quote(EVACSIM_SOURCE_DIR) + " && " + line + " >" +
+                              Quote((capture / "out").string()) + " 2>" +
                               Quote((capture / "err").string());
   const int status = std::system(command.c_str());
   Output o;
@@ -43,6 +43,11 @@ inline Output Evacsim(const std::string& args) {
   o.out = ReadText(capture / "out");
   o.err = ReadText(capture / "err");
   return o;
+}
+
+// Runs `evacsim ARGS` in the source folder.
+inline Output Evacsim(const std::string& args) {
+  return RunCommand(Quote(EVACSIM_BINARY) + " " + args);
 }
 
 }  // namespace evacsim::testing

@@ -1,0 +1,41 @@
+// One trial of a scene with its method, and the figures it is judged by
+// (the paper's Sec. IV-B: success, attention rate, TMT; and ours: TMT against
+// the walking time of the geodesic).
+#pragma once
+
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+
+#include "engine/scene.h"
+#include "engine/trial.h"
+#include "guidance/nmpc_solver.h"
+
+namespace evacsim::engine {
+
+// Ipopt without its wall-clock limit: a simulated run must not depend on the
+// machine's load (same scene and seed, same trajectory). The iteration caps
+// still bound every solve.
+std::unique_ptr<guidance::NmpcSolver> MakeSimulationSolver();
+
+// The guide (context or no-context) or the hand-off baseline, as
+// scene.guidance.method says; the hand-off noise comes from scene.sim.seed.
+TrialResult RunSceneTrial(const Scene& scene, const TrialSetup& setup);
+
+struct TrialSummary {
+  bool reached = false;
+  double tmt_s = 0.0;
+  std::optional<double> attention_rate;  // none for hand-off: no guide is watched
+  int collisions = 0;
+  double geodesic_m = 0.0;          // infinite if the grid has no path
+  std::optional<double> tmt_ratio;  // tmt_s / (geodesic_m / speed); 1 is the limit
+  double mpc_median_ms = 0.0;
+  double mpc_p95_ms = 0.0;
+  int steps = 0, solves = 0, fallbacks = 0, brakes = 0;
+};
+
+TrialSummary Summarize(const Scene& scene, const TrialSetup& setup, const TrialResult& result);
+// The summary's fields by name (null for the empty optionals).
+nlohmann::ordered_json ToJson(const TrialSummary& summary);
+
+}  // namespace evacsim::engine
