@@ -1,13 +1,23 @@
-// Closed-loop trials on scenes, with the real Ipopt backend.
+// Closed-loop trials on scenes, with the real Ipopt backend, and the sight
+// reach (the viewpoint held short of the first wall) the trial gives the guide.
 #include "engine/trial.h"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <memory>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
+#include "engine/grid_world.h"
 #include "engine/scene.h"
 #include "engine/trajectory_log.h"
 #include "guidance/nmpc_solver.h"
+#include "guidance/occupancy_grid.h"
+#include "guidance/offline_map.h"
 
 namespace evacsim::engine {
 namespace {
@@ -58,6 +68,176 @@ TEST(TrialOnMap, DepotGuidedRunReachesTheExitWithoutCollision) {
   EXPECT_EQ(r.collisions, 0);
   EXPECT_GT(r.attention_rate, 0.8);
   EXPECT_EQ(r.guide.brakes, 0);
+}
+
+using guidance::OccupancyGrid;
+
+// A w x h m grid at 0.1 m, occupied but for the free box [x0, x1) x [y0, y1)
+// (cell centres inside it).
+OccupancyGrid Room(double w, double h, double x0, double y0, double x1, double y1) {
+  OccupancyGrid g(int(std::lround(w / 0.1)), int(std::lround(h / 0.1)), 0.1,
+                  Eigen::Vector2d::Zero(), OccupancyGrid::kOccupied);
+  for (int y = 0; y < g.height; ++y) {
+    for (int x = 0; x < g.width; ++x) {
+      const Eigen::Vector2d c = g.CellCenter(x, y);
+      if (c.x() >= x0 && c.x() < x1 && c.y() >= y0 && c.y() < y1) {
+        g.at(x, y) = OccupancyGrid::kFree;
+      }
+    }
+  }
+  return g;
+}
+
+// A grid world with its offline map's route from the UAV start to the exit,
+// as MakeTrialSetup builds one for a map scene.
+struct GridTrial {
+  std::unique_ptr<GridWorld> world;
+  guidance::Route route;
+  TrialConfig config;
+};
+
+GridTrial MakeGridTrial(const OccupancyGrid& grid, const Pose2& human, const Pose2& uav,
+                        const Eigen::Vector2d& exit, double max_time_s) {
+  GridTrial t;
+  const guidance::OfflineMap map(grid, guidance::OfflineMapParams{});
+  t.world = std::make_unique<GridWorld>(map.grid(), map.blocked());
+  const guidance::RouteQuery q = map.Query(uav.position, exit);
+  if (q.status != guidance::RouteStatus::kOk) throw std::logic_error(q.message);
+  t.route = q.route;
+  t.config.human_start = human;
+  t.config.uav_start << uav.position, uav.yaw, 0.0, 0.0;
+  t.config.exit = exit;
+  t.config.max_time_s = max_time_s;
+  return t;
+}
+
+// The solver does not fail for the time a solve takes on a loaded machine:
+// these tests assert what the loop does, not how fast.
+std::unique_ptr<guidance::NmpcSolver> PatientSolver() {
+  guidance::IpoptSettings settings;
+  settings.max_wall_s = 60.0;
+  return guidance::MakeIpoptSolver(settings);
+}
+
+// The viewpoint reach the trial gave the guide at each step.
+std::vector<double> Reaches(const GridTrial& t, TrialResult* result = nullptr) {
+  std::vector<double> reach;
+  const TrialResult r = RunTrial(*t.world, t.route, t.config, PatientSolver(),
+                                 [&](const guidance::Guide& guide, const TrialStep&) {
+                                   reach.push_back(guide.problem().input().viewpoint_reach);
+                                 });
+  if (result) *result = r;
+  return reach;
+}
+
+// A 3 m wide corridor running north, x in [1, 4): the person stands at
+// (2.5, 3) facing east, the wall 1.5 m ahead; the UAV is 1.5 m north of it
+// and the exit at the north end.
+GridTrial FacingTheWall(double max_time_s = 0.3) {
+  return MakeGridTrial(Room(5.0, 14.0, 1.0, 1.0, 4.0, 13.0), Pose2{{2.5, 3.0}, 0.0},
+                       Pose2{{2.5, 4.5}, M_PI / 2}, {2.5, 12.0}, max_time_s);
+}
+
+TEST(TrialSightReach, FacingAWallOneAndAHalfMetresAheadTheReachIsOneMetre) {
+  GridTrial t = FacingTheWall();
+  ASSERT_EQ(t.config.viewpoint_margin_m, 0.5);
+  ASSERT_EQ(t.config.nmpc.viewpoint_distance, 2.0);
+  TrialResult r;
+  const std::vector<double> reach = Reaches(t, &r);
+  ASSERT_FALSE(reach.empty());
+  ASSERT_TRUE(r.steps.front().uav_sees_human);
+  EXPECT_NEAR(reach.front(), 1.0, 0.02);  // 1.5 m of clear sight less the 0.5 m margin
+  std::printf("[ figures  ] facing a wall 1.5 m ahead: reach %.4f m at the first step\n",
+              reach.front());
+  for (double v : reach) {
+    EXPECT_GE(v, 0.0);
+    EXPECT_LE(v, t.config.nmpc.viewpoint_distance);
+  }
+}
+
+TEST(TrialSightReach, TheReachIsTheClearSightLessTheMarginUpToRAndNeverBelowZero) {
+  {
+    GridTrial t = FacingTheWall();
+    t.config.viewpoint_margin_m = 0.0;  // the sight ray's full clear length
+    const std::vector<double> reach = Reaches(t);
+    ASSERT_FALSE(reach.empty());
+    EXPECT_NEAR(reach.front(), 1.5, 0.02);
+  }
+  {
+    GridTrial t = FacingTheWall();
+    t.config.viewpoint_margin_m = 2.0;  // more than the clear sight
+    const std::vector<double> reach = Reaches(t);
+    ASSERT_FALSE(reach.empty());
+    EXPECT_EQ(reach.front(), 0.0);
+  }
+  {
+    GridTrial t = FacingTheWall();
+    t.config.nmpc.viewpoint_distance = 0.8;  // 0.8 + 0.5 < 1.5: r itself
+    const std::vector<double> reach = Reaches(t);
+    ASSERT_FALSE(reach.empty());
+    EXPECT_EQ(reach.front(), 0.8);
+  }
+}
+
+TEST(TrialSightReach, InOpenSpaceTheReachIsR) {
+  // A 28 m room; in 3 s the person stays more than 10 m from every wall.
+  GridTrial t = MakeGridTrial(Room(30.0, 30.0, 1.0, 1.0, 29.0, 29.0), Pose2{{10.0, 15.0}, 0.0},
+                              Pose2{{11.5, 15.0}, 0.0}, {25.0, 15.0}, 3.0);
+  const std::vector<double> reach = Reaches(t);
+  ASSERT_EQ(reach.size(), 30u);
+  for (size_t i = 0; i < reach.size(); ++i) {
+    EXPECT_EQ(reach[i], t.config.nmpc.viewpoint_distance) << "step " << i;
+  }
+}
+
+TEST(TrialSightReach, ANegativeOrNanMarginIsRejectedNamingIt) {
+  for (double margin : {-0.1, std::numeric_limits<double>::quiet_NaN()}) {
+    TrialConfig config;
+    config.viewpoint_margin_m = margin;
+    try {
+      config.Validate();
+      ADD_FAILURE() << "margin " << margin << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("viewpoint_margin"), std::string::npos) << e.what();
+    }
+  }
+  TrialConfig zero;
+  zero.viewpoint_margin_m = 0.0;
+  EXPECT_NO_THROW(zero.Validate());
+}
+
+// The committed simple and maze scenes, guided with context: they used to
+// stall at inner corners (the viewpoint inside a wall, legs in slivers along
+// the walls) until the 600 s cap.
+void ExpectSceneReachesTheExit(const std::string& name) {
+  const Scene scene = LoadScene(std::string(EVACSIM_SOURCE_DIR) + "/scenes/" + name + ".yaml");
+  ASSERT_EQ(scene.guidance.method, GuidanceMethod::kContext);
+  const TrialSetup setup = MakeTrialSetup(scene);
+  ASSERT_TRUE(setup.config.context_at);
+  const TrialResult r = RunTrial(*setup.world, setup.route, setup.config, PatientSolver());
+  std::printf(
+      "[ figures  ] %s: reached %d in %.1f s (cap %.0f s), attention %.3f, collisions %d, "
+      "brakes %d\n",
+      name.c_str(), r.reached, r.tmt_s, setup.config.max_time_s, r.attention_rate, r.collisions,
+      r.guide.brakes);
+  EXPECT_TRUE(r.reached) << name << ": tmt " << r.tmt_s;
+  EXPECT_LT(r.tmt_s, setup.config.max_time_s);
+  EXPECT_EQ(r.collisions, 0);
+  ASSERT_FALSE(r.steps.empty());
+  const TrialStep& last = r.steps.back();
+  EXPECT_LE((last.human.position - scene.goal).norm(), setup.config.exit_radius_m);
+  EXPECT_EQ(last.leg, static_cast<int>(setup.route.ellipses.size()) - 1);
+  // The person walks no faster than its speed: at least the straight line.
+  const double straight = (scene.goal - scene.human_start.position).norm();
+  EXPECT_GE(r.tmt_s, (straight - setup.config.exit_radius_m) / setup.config.human.speed_mps);
+}
+
+TEST(TrialOnMap, SimpleSceneGuidedRunReachesTheExitWithoutCollision) {
+  ExpectSceneReachesTheExit("simple");
+}
+
+TEST(TrialOnMap, MazeSceneGuidedRunReachesTheExitWithoutCollision) {
+  ExpectSceneReachesTheExit("maze");
 }
 
 }  // namespace

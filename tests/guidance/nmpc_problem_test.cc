@@ -382,6 +382,140 @@ TEST(NmpcProblemTest, WhenTheHumanIsLostTheGoalIsTheViewpoint) {
   EXPECT_NE(CheckInput(lost).find("rejoin_point"), std::string::npos);
 }
 
+// --- The viewpoint held short of a wall (NmpcInput::viewpoint_reach) -----------
+
+TEST(NmpcProblemTest, ViewpointOfIsTheHumanPlusTheShorterOfRAndTheReach) {
+  NmpcInput in;
+  in.human = {1.0, -2.0};
+  in.human_yaw = kPi / 2;  // facing +y
+  in.goal = {7.0, 8.0};
+  const double r = 2.0;
+  auto expect_at = [&](const Eigen::Vector2d& want, const char* what) {
+    const Eigen::Vector2d got = ViewpointOf(in, r);
+    EXPECT_NEAR(got.x(), want.x(), 1e-12) << what;
+    EXPECT_NEAR(got.y(), want.y(), 1e-12) << what;
+  };
+  // The default reach is infinite: the paper's Eq. 1 at r.
+  EXPECT_TRUE(std::isinf(NmpcInput{}.viewpoint_reach));
+  EXPECT_GT(NmpcInput{}.viewpoint_reach, 0.0);
+  expect_at({1.0, 0.0}, "infinite reach");
+  in.viewpoint_reach = 0.5;
+  expect_at({1.0, -1.5}, "reach 0.5");
+  in.viewpoint_reach = 0.0;
+  expect_at({1.0, -2.0}, "reach 0: the human itself");
+  in.viewpoint_reach = 3.0;
+  expect_at({1.0, 0.0}, "reach beyond r");
+  in.viewpoint_reach = r;
+  expect_at({1.0, 0.0}, "reach exactly r");
+  // A turned heading: along [cos, sin] of the yaw.
+  in.human_yaw = -3.0 * kPi / 4;
+  in.viewpoint_reach = 1.0;
+  expect_at({1.0 - std::sqrt(0.5), -2.0 - std::sqrt(0.5)}, "reach 1 at -135 deg");
+  // Lost: the goal, whatever the reach.
+  in.human_lost = true;
+  for (double reach : {0.0, 1.0, std::numeric_limits<double>::infinity()}) {
+    in.viewpoint_reach = reach;
+    EXPECT_EQ(ViewpointOf(in, r), in.goal) << "lost, reach " << reach;
+  }
+}
+
+// The reach only shortens r: the objective with reach 0.5 is the one with
+// r = 0.5 and no wall, at the same primal point, and so are its derivatives.
+TEST(NmpcProblemTest, ObjectiveWithAReachIsTheObjectiveWithThatViewpointDistance) {
+  for (unsigned seed : {51u, 52u, 53u}) {
+    SCOPED_TRACE(seed);
+    RandomCase s(6, 3, seed);
+    ASSERT_EQ(s.problem.params().viewpoint_distance, 2.0);
+    NmpcInput reach = s.input;
+    reach.viewpoint_reach = 0.5;
+    ASSERT_EQ(CheckInput(reach), "");
+    NmpcProblem clipped(s.problem.params());
+    clipped.SetInput(reach, 3);
+    EXPECT_EQ(clipped.input().viewpoint_reach, 0.5);
+
+    NmpcParams short_r = s.problem.params();
+    short_r.viewpoint_distance = 0.5;
+    NmpcProblem plain(short_r);
+    ASSERT_TRUE(std::isinf(s.input.viewpoint_reach));
+    plain.SetInput(s.input, 3);
+
+    const double f = Objective(clipped, s.z);
+    EXPECT_NEAR(f, Objective(plain, s.z), 1e-12 * std::max(1.0, std::abs(f)));
+    EXPECT_TRUE(MatricesClose(Gradient(clipped, s.z), Gradient(plain, s.z), 1e-12));
+    const Eigen::VectorXd lambda = RandomVector(clipped.num_constraints(), s.rng);
+    EXPECT_TRUE(MatricesClose(HessianValues(clipped, s.z, 1.1, lambda),
+                              HessianValues(plain, s.z, 1.1, lambda), 1e-12));
+    // Not vacuous: with r = 2 and no wall the viewpoint is elsewhere.
+    EXPECT_GT(std::abs(Objective(s.problem, s.z) - f), 1e-6 * std::max(1.0, std::abs(f)));
+
+    // And against the stage cost at the viewpoint 0.5 m ahead of the human.
+    const NmpcParams& prm = s.problem.params();
+    StageCostInput in;
+    in.viewpoint = Viewpoint(s.input.human, s.input.human_yaw, 0.5);
+    in.goal = s.input.goal;
+    in.beta = prm.beta;
+    in.c = prm.c;
+    in.context_sum = s.input.context_sum;
+    double want = 0.0;
+    for (int k = 0; k <= 6; ++k) {
+      want += prm.control_weight * clipped.ControlAt(s.z.data(), k).squaredNorm();
+      if (k == 0) continue;
+      in.t_k = 1.0 - std::pow(prm.gamma, k);
+      want += StageCost(clipped.StateAt(s.z.data(), k).head<2>(), in).value;
+    }
+    EXPECT_NEAR(f, want, 1e-9 * std::abs(want));
+  }
+}
+
+TEST(NmpcProblemTest, AReachAtOrBeyondRChangesNothing) {
+  RandomCase s(6, 3, 54);
+  const double r = s.problem.params().viewpoint_distance;
+  const double f = Objective(s.problem, s.z);
+  const Eigen::VectorXd g = Gradient(s.problem, s.z);
+  for (double reach : {r, r + 1e-9, r + 1.0, 1e6}) {
+    SCOPED_TRACE(reach);
+    NmpcInput in = s.input;
+    in.viewpoint_reach = reach;
+    ASSERT_EQ(CheckInput(in), "");
+    NmpcProblem p(s.problem.params());
+    p.SetInput(in, 3);
+    EXPECT_EQ(Objective(p, s.z), f);
+    EXPECT_EQ(Gradient(p, s.z), g);
+  }
+  // Just short of r it does change.
+  NmpcInput in = s.input;
+  in.viewpoint_reach = r - 0.1;
+  NmpcProblem p(s.problem.params());
+  p.SetInput(in, 3);
+  EXPECT_NE(Objective(p, s.z), f);
+}
+
+TEST(NmpcProblemTest, CheckInputRejectsANanOrNegativeReachNamingIt) {
+  std::mt19937 rng(55);
+  const NmpcInput good = RandomInput(rng);
+  ASSERT_EQ(CheckInput(good), "");
+  const double inf = std::numeric_limits<double>::infinity();
+  for (double reach : {std::numeric_limits<double>::quiet_NaN(), -1e-9, -0.5, -inf}) {
+    NmpcInput in = good;
+    in.viewpoint_reach = reach;
+    const std::string message = CheckInput(in);
+    EXPECT_NE(message.find("viewpoint_reach"), std::string::npos)
+        << "reach " << reach << ": \"" << message << "\"";
+    EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+  }
+  for (double reach : {0.0, 1e-9, 0.5, 2.0, 100.0, inf}) {
+    NmpcInput in = good;
+    in.viewpoint_reach = reach;
+    EXPECT_EQ(CheckInput(in), "") << "reach " << reach;
+  }
+  // Also while the human is lost: the reach is still part of the input.
+  NmpcInput lost = good;
+  lost.human_lost = true;
+  lost.rejoin_point = {0.0, 0.0};
+  lost.viewpoint_reach = -1.0;
+  EXPECT_NE(CheckInput(lost).find("viewpoint_reach"), std::string::npos);
+}
+
 // --- Derivatives against finite differences -------------------------------------
 
 void CheckGradient(int steps, int switch_step, unsigned seed) {

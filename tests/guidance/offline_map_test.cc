@@ -23,6 +23,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "engine/map_generators.h"
@@ -172,6 +173,40 @@ std::vector<std::reference_wrapper<const TestMap>> Maps() {
   std::vector<std::reference_wrapper<const TestMap>> out;
   for (const MapSpec& m : kMaps) out.push_back(std::cref(MapNamed(m.name)));
   return out;
+}
+
+// The committed maps of the simple and maze scenes (scenes/maps/), loaded
+// as map_server maps, built once per process like MapNamed's.
+const TestMap& CommittedMap(const std::string& name) {
+  static std::map<std::string, std::unique_ptr<TestMap>> built;
+  std::unique_ptr<TestMap>& slot = built[name];
+  if (!slot) {
+    slot = std::make_unique<TestMap>();
+    slot->name = name + " (committed)";
+    slot->map = std::make_unique<OfflineMap>(
+        engine::LoadMapServerMap(std::filesystem::path(EVACSIM_SOURCE_DIR) / "scenes/maps" /
+                                 (name + ".yaml")),
+        OfflineMapParams{});
+    slot->free_label = FreeComponents(*slot->map, &slot->free_components);
+  }
+  return *slot;
+}
+
+// Every map of Maps() and the committed simple and maze maps.
+std::vector<std::reference_wrapper<const TestMap>> MapsAndCommitted() {
+  std::vector<std::reference_wrapper<const TestMap>> out = Maps();
+  out.push_back(std::cref(CommittedMap("simple")));
+  out.push_back(std::cref(CommittedMap("maze")));
+  return out;
+}
+
+// The minor semi-axis b of an ellipse: 1 / sqrt of the largest eigenvalue of
+// its shape matrix.
+double MinorSemiAxis(const Ellipse& e) {
+  const Eigen::Matrix2d& s = e.shape;
+  const double mean = 0.5 * (s(0, 0) + s(1, 1));
+  const double half = std::hypot(0.5 * (s(0, 0) - s(1, 1)), s(0, 1));
+  return 1.0 / std::sqrt(mean + half);
 }
 
 // The maps are shared by all the tests of these suites (see MapNamed).
@@ -406,6 +441,70 @@ TEST_F(OfflineMapInvariantsTest, EdgesJoinNodesInsideTheirEllipse) {
       // Lengths are kept in single precision for Floyd-Warshall.
       EXPECT_NEAR(e.length, (a - b).norm(), 1e-6 * std::max(1.0, (a - b).norm())) << "edge " << i;
     }
+  }
+}
+
+// Each edge goes through the widest ellipse (largest minor semi-axis) that
+// holds both of its nodes, and costs its length times the narrowness
+// penalty of that ellipse; no ellipse holding both nodes costs less.
+TEST_F(OfflineMapInvariantsTest, EdgesTakeTheWidestEllipseHoldingBothNodes) {
+  const OfflineMapParams params;
+  const auto cost_in = [&](double length, double b) {
+    return length *
+           (1.0 + params.narrow_penalty * (1.0 - std::min(b, params.wide_m) / params.wide_m));
+  };
+  for (const TestMap& t : MapsAndCommitted()) {
+    SCOPED_TRACE(t.name);
+    const OfflineMap& map = *t.map;
+    const std::vector<Ellipse>& el = map.ellipses();
+    std::vector<double> b(el.size());
+    for (size_t i = 0; i < el.size(); ++i) b[i] = MinorSemiAxis(el[i]);
+    long narrower = 0, below_wide = 0, dearer = 0, bad_cost = 0, outside = 0;
+    double worst_gap = 0.0;
+    std::string first_narrower, first_dearer;
+    for (size_t i = 0; i < map.edges().size(); ++i) {
+      const RouteEdge& e = map.edges()[i];
+      const Eigen::Vector2d p = map.nodes()[e.from].position, q = map.nodes()[e.to].position;
+      outside += !(el[e.ellipse].Contains(p) && el[e.ellipse].Contains(q));
+      if (std::abs(e.cost - cost_in(e.length, b[e.ellipse])) > 1e-9 * std::max(1.0, e.cost)) {
+        ++bad_cost;
+      }
+      int widest = e.ellipse;
+      double cheapest = e.cost;
+      for (int k = 0; k < int(el.size()); ++k) {
+        if (!el[k].Contains(p) || !el[k].Contains(q)) continue;
+        if (b[k] > b[widest]) widest = k;
+        cheapest = std::min(cheapest, cost_in(e.length, b[k]));
+      }
+      if (widest != e.ellipse) {
+        worst_gap = std::max(worst_gap, b[widest] - b[e.ellipse]);
+        below_wide += b[e.ellipse] < params.wide_m;
+        if (narrower++ == 0) {
+          std::ostringstream msg;
+          msg << "edge " << i << " (nodes " << e.from << ", " << e.to << ") takes ellipse "
+              << e.ellipse << " with b = " << b[e.ellipse] << " m; ellipse " << widest
+              << " holds both nodes with b = " << b[widest] << " m";
+          first_narrower = msg.str();
+        }
+      }
+      if (cheapest < e.cost - 1e-9 * std::max(1.0, e.cost) && dearer++ == 0) {
+        std::ostringstream msg;
+        msg << "edge " << i << " costs " << e.cost << ", another holder " << cheapest;
+        first_dearer = msg.str();
+      }
+    }
+    std::printf(
+        "[ figures  ] %-18s %zu edges: %ld not in the widest holder (worst by %.3f m, %ld "
+        "of them in one narrower than wide_m), %ld not the cheapest\n",
+        t.name.c_str(), map.edges().size(), narrower, worst_gap, below_wide, dearer);
+    EXPECT_EQ(outside, 0) << "edges whose ellipse does not hold both nodes";
+    EXPECT_EQ(bad_cost, 0) << "edges whose cost is not length x the narrowness penalty";
+    EXPECT_EQ(dearer, 0) << dearer << " edges are dearer than through another holder; first "
+                         << first_dearer;
+    EXPECT_EQ(narrower, 0) << narrower << " of " << map.edges().size()
+                           << " edges are not in the widest ellipse holding both nodes ("
+                           << below_wide << " of them in one narrower than wide_m); first "
+                           << first_narrower;
   }
 }
 
@@ -698,6 +797,174 @@ TEST_F(OfflineMapRouteTest, StartAndGoalInOneEllipseIsOneLeg) {
   EXPECT_GE(s.query.route.waypoints.size(), 2u);
 }
 
+// Samples(t) for the maps of Maps(), and 60 queries on each committed map
+// (CommittedMap); computed once.
+const std::vector<RouteSample>& SamplesOf(const TestMap& t) {
+  if (t.name.find("(committed)") == std::string::npos) return Samples(t);
+  static std::map<std::string, std::vector<RouteSample>> cache;
+  auto it = cache.find(t.name);
+  if (it == cache.end()) it = cache.emplace(t.name, RandomQueries(t, 6, 10, 7)).first;
+  return it->second;
+}
+
+// The legs of one successful query, as the follower flies them: leg i runs
+// from the start (i = 0) or waypoint i - 1 to waypoint i inside ellipse i,
+// which holds both of its ends (those in some ellipse: an uncovered start or
+// goal is joined through its nearest ellipse, see ExpectSoundLegs), and
+// length_m is the length of that polyline.
+void ExpectLegsHoldTheirEnds(const OfflineMap& map, const RouteSample& s, double* min_b) {
+  SCOPED_TRACE(Describe(s));
+  const RouteQuery& q = s.query;
+  ASSERT_EQ(q.status, RouteStatus::kOk) << q.message;
+  const Route& r = q.route;
+  ASSERT_EQ(r.ellipses.size(), r.waypoints.size());
+  ASSERT_FALSE(r.waypoints.empty());
+  double polyline = 0.0;
+  Eigen::Vector2d from = s.start;
+  for (size_t i = 0; i < r.waypoints.size(); ++i) {
+    const Eigen::Vector2d& to = r.waypoints[i];
+    if (i > 0 || Covered(map, s.start)) {
+      EXPECT_LE(r.ellipses[i].Level(from), 1.0 + 1e-9) << "leg " << i << " start";
+    }
+    if (i + 1 < r.waypoints.size() || Covered(map, s.goal)) {
+      EXPECT_LE(r.ellipses[i].Level(to), 1.0 + 1e-9) << "leg " << i << " end";
+    }
+    *min_b = std::min(*min_b, MinorSemiAxis(r.ellipses[i]));
+    polyline += (to - from).norm();
+    from = to;
+  }
+  EXPECT_NEAR(q.length_m, polyline, 1e-9 * std::max(1.0, polyline));
+}
+
+TEST_F(OfflineMapRouteTest, RandomQueriesHaveLegsHoldingBothEndsAndThePolylineLength) {
+  for (const TestMap& t : MapsAndCommitted()) {
+    SCOPED_TRACE(t.name);
+    const std::vector<RouteSample>& samples = SamplesOf(t);
+    EXPECT_GE(samples.size(), 20u);
+    double min_b = std::numeric_limits<double>::infinity();
+    for (const RouteSample& s : samples) ExpectLegsHoldTheirEnds(*t.map, s, &min_b);
+    std::printf("[ figures  ] %-18s %zu queries, narrowest leg b = %.3f m\n", t.name.c_str(),
+                samples.size(), min_b);
+  }
+}
+
+// Query re-assigns each leg to the widest ellipse (largest minor semi-axis)
+// holding both of its ends: no other ellipse holds both and is wider.
+// Counts the legs that a wider ellipse holds (none holds an end in no
+// ellipse, so such legs count as widest).
+int LegsWithAWiderHolder(const OfflineMap& map, const RouteSample& s, std::string* first) {
+  const Route& r = s.query.route;
+  if (s.query.status != RouteStatus::kOk) return 0;
+  int wider = 0;
+  Eigen::Vector2d from = s.start;
+  for (size_t i = 0; i < r.waypoints.size(); ++i) {
+    const Eigen::Vector2d& to = r.waypoints[i];
+    const double b = MinorSemiAxis(r.ellipses[i]);
+    double widest = b;
+    for (const Ellipse& e : map.ellipses()) {
+      if (e.Contains(from) && e.Contains(to)) widest = std::max(widest, MinorSemiAxis(e));
+    }
+    if (widest > b + 1e-12 && wider++ == 0 && first->empty()) {
+      std::ostringstream msg;
+      msg << Describe(s) << ", leg " << i << " of " << r.waypoints.size() << ": b = " << b
+          << " m, an ellipse holding both ends has b = " << widest << " m";
+      *first = msg.str();
+    }
+    from = to;
+  }
+  return wider;
+}
+
+TEST_F(OfflineMapRouteTest, RandomQueriesPutEachLegInTheWidestEllipseHoldingItsEnds) {
+  for (const TestMap& t : MapsAndCommitted()) {
+    SCOPED_TRACE(t.name);
+    const OfflineMap& map = *t.map;
+    const std::vector<RouteSample>& samples = SamplesOf(t);
+    int legs = 0, wider = 0, routes = 0;
+    std::string first;
+    for (const RouteSample& s : samples) {
+      const int w = LegsWithAWiderHolder(map, s, &first);
+      wider += w;
+      routes += w > 0;
+      legs += int(s.query.route.waypoints.size());
+    }
+    std::printf(
+        "[ figures  ] %-18s %d legs, %d with a wider ellipse holding both ends (%d routes)\n",
+        t.name.c_str(), legs, wider, routes);
+    EXPECT_EQ(wider, 0) << wider << " of " << legs << " legs (in " << routes
+                        << " routes) have a wider ellipse holding both of their ends; first "
+                        << first;
+  }
+}
+
+// A straight corridor 3 m wide (2.5 m once inflated by 0.25 m) and 38 m long:
+// the cover has fat ellipses across it (b up to 1.25 m would fit), and a
+// route along the centre line takes only those, never a sliver along a wall.
+// Measured: every leg of the four routes is in an ellipse of b = 1.18 m, the
+// widest of the cover; the 0.8 m bound leaves room for another cover, and is
+// eight times the 0.1 m slivers the legs took before.
+TEST_F(OfflineMapRouteTest, RouteAlongAStraightCorridorUsesOnlyWideEllipses) {
+  OccupancyGrid g = Solid(40.0, 6.0);
+  Fill(&g, 1.0, 1.5, 39.0, 4.5);
+  const OfflineMap map(g, OfflineMapParams{});
+  double widest = 0.0;
+  for (const Ellipse& e : map.ellipses()) widest = std::max(widest, MinorSemiAxis(e));
+  ASSERT_GE(widest, 1.0) << "no fat ellipse across the corridor";
+  double min_b = std::numeric_limits<double>::infinity();
+  int legs = 0;
+  const std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> ends = {
+      {{3.0, 3.0}, {37.0, 3.0}},
+      {{37.0, 3.0}, {3.0, 3.0}},
+      {{2.5, 3.3}, {36.0, 2.7}},
+      {{10.0, 3.0}, {30.0, 3.0}}};
+  for (const auto& [start, goal] : ends) {
+    RouteSample s;
+    s.start = start;
+    s.goal = goal;
+    s.query = map.Query(start, goal);
+    SCOPED_TRACE(Describe(s));
+    ExpectSoundLegs(map, s);
+    double b = std::numeric_limits<double>::infinity();
+    ExpectLegsHoldTheirEnds(map, s, &b);
+    for (size_t i = 0; i < s.query.route.ellipses.size(); ++i) {
+      EXPECT_GE(MinorSemiAxis(s.query.route.ellipses[i]), 0.8) << "leg " << i;
+    }
+    // Along a straight corridor the route is nearly straight.
+    EXPECT_LE(s.query.length_m, 1.02 * (goal - start).norm());
+    min_b = std::min(min_b, b);
+    legs += int(s.query.route.ellipses.size());
+  }
+  std::printf(
+      "[ figures  ] straight corridor %zu ellipses (widest b = %.3f m), %d legs in 4 routes, "
+      "narrowest leg b = %.3f m\n",
+      map.ellipses().size(), widest, legs, min_b);
+}
+
+// The simple scene's routes (from its person's and its UAV's start to its
+// exit) on the committed map: every leg is in an ellipse of minor semi-axis
+// b >= 0.5 m, none in a sliver along a wall. Measured: 10 legs, the narrowest
+// b = 0.87 m.
+TEST_F(OfflineMapRouteTest, SimpleSceneRouteHasNoNarrowLeg) {
+  const TestMap& t = CommittedMap("simple");
+  for (const Eigen::Vector2d& start : {Eigen::Vector2d(1.5, 13.0), Eigen::Vector2d(3.0, 13.0)}) {
+    RouteSample s;
+    s.start = start;
+    s.goal = {52.0, 36.7};
+    s.query = t.map->Query(s.start, s.goal);
+    SCOPED_TRACE(Describe(s));
+    ExpectSoundLegs(*t.map, s);
+    double min_b = std::numeric_limits<double>::infinity();
+    ExpectLegsHoldTheirEnds(*t.map, s, &min_b);
+    for (size_t i = 0; i < s.query.route.ellipses.size(); ++i) {
+      EXPECT_GE(MinorSemiAxis(s.query.route.ellipses[i]), 0.5) << "leg " << i;
+    }
+    std::printf(
+        "[ figures  ] simple route from (%.1f, %.1f): %zu legs, %.2f m, narrowest b = "
+        "%.3f m\n",
+        start.x(), start.y(), s.query.route.ellipses.size(), s.query.length_m, min_b);
+  }
+}
+
 // A closet sealed off from a room, 0.6 m square: two free cells a side once
 // inflated, too thin for an ellipse of its own. Nothing outside it can be
 // reached from it.
@@ -876,6 +1143,52 @@ TEST(OfflineMapInputTest, BadParametersThrowNamingTheField) {
     EXPECT_THROW(p.Validate(), std::invalid_argument) << c.field << " = " << c.value;
   }
   EXPECT_NO_THROW(OfflineMapParams{}.Validate());
+}
+
+TEST(OfflineMapInputTest, BadNarrowPenaltyOrWideThrowsNamingTheField) {
+  OccupancyGrid g = Solid(4.0, 4.0);
+  Fill(&g, 0.5, 0.5, 3.5, 3.5);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  for (double v : {-1e-9, -1.0, nan, inf}) {
+    OfflineMapParams p;
+    p.narrow_penalty = v;
+    const std::string error = ConstructionError(g, p);
+    EXPECT_NE(error.find("narrow_penalty"), std::string::npos) << v << ": \"" << error << "\"";
+    EXPECT_THROW(p.Validate(), std::invalid_argument) << "narrow_penalty " << v;
+  }
+  // The message names wide_m as "wide", as uav_radius_m is "uav_radius".
+  for (double v : {0.0, -1.0, nan, inf}) {
+    OfflineMapParams p;
+    p.wide_m = v;
+    const std::string error = ConstructionError(g, p);
+    EXPECT_NE(error.find("parameter wide "), std::string::npos) << v << ": \"" << error << "\"";
+    EXPECT_THROW(p.Validate(), std::invalid_argument) << "wide_m " << v;
+  }
+  OfflineMapParams ok;
+  ok.narrow_penalty = 0.0;
+  ok.wide_m = 1e-3;
+  EXPECT_NO_THROW(ok.Validate());
+  EXPECT_EQ(ConstructionError(g, ok), "");
+}
+
+// narrow_penalty 0 is the paper's plain shortest path: every edge costs its
+// length.
+TEST(OfflineMapInputTest, NoNarrowPenaltyMakesEdgeCostsTheLengths) {
+  OfflineMapParams p;
+  p.narrow_penalty = 0.0;
+  const OfflineMap map(LCorridor(), p);
+  ASSERT_FALSE(map.edges().empty());
+  for (const RouteEdge& e : map.edges()) EXPECT_EQ(e.cost, e.length);
+  const OfflineMap penalised(LCorridor(), OfflineMapParams{});
+  ASSERT_EQ(penalised.edges().size(), map.edges().size());
+  int dearer = 0;
+  for (const RouteEdge& e : penalised.edges()) {
+    EXPECT_GE(e.cost, e.length);
+    EXPECT_LE(e.cost, 2.0 * e.length + 1e-12);  // at most 1 + narrow_penalty
+    dearer += e.cost > e.length;
+  }
+  EXPECT_GT(dearer, 0);
 }
 
 // ---------------------------------------------------------------- turning points
