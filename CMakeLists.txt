@@ -64,8 +64,10 @@ add_library(evacsim_engine STATIC
   engine/png_writer.cc
   engine/raster.cc
   engine/scene.cc
+  engine/sweep.cc
   engine/trajectory_log.cc
   engine/trial_picture.cc
+  engine/worker_pool.cc
   engine/trial.cc)
 target_link_libraries(evacsim_engine PUBLIC evacsim_guidance yaml-cpp nlohmann_json::nlohmann_json)
 target_link_libraries(evacsim_engine PRIVATE ZLIB::ZLIB)  # PNG output
@@ -76,7 +78,8 @@ add_executable(evacsim
   app/main.cc
   app/bench_command.cc
   app/map_command.cc
-  app/run_command.cc)
+  app/run_command.cc
+  app/trials_command.cc)
 target_link_libraries(evacsim PRIVATE evacsim_engine CLI11::CLI11)
 target_compile_options(evacsim PRIVATE ${EVACSIM_WARNINGS})
 

@@ -8,5 +8,6 @@ namespace evacsim::app {
 void AddRunCommand(CLI::App& app);
 void AddBenchCommand(CLI::App& app);
 void AddMapCommand(CLI::App& app);
+void AddTrialsCommand(CLI::App& app);
 
 }  // namespace evacsim::app

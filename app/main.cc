@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   app.get_formatter()->column_width(40);
   evacsim::app::AddRunCommand(app);
   evacsim::app::AddMapCommand(app);
+  evacsim::app::AddTrialsCommand(app);
   evacsim::app::AddBenchCommand(app);
   try {
     app.parse(argc, argv);

@@ -10,10 +10,10 @@ namespace evacsim::engine {
 
 // Dijkstra over the free cells, 8-connected (a diagonal step only where both
 // cells beside it are free, so no corner is cut), from the cell holding
-// `from` to the cell holding `to`, plus the straight pieces from `from` to its
-// cell centre and from the last centre to `to`. Infinity when either end is
-// not on a free cell or no path joins them. The 8-connected metric overstates
-// a straight line at 22.5 degrees by up to 8 %.
+// `from` to the cell holding `to`; the path of cell centres, with `from` and
+// `to` as its ends, is then pulled taut through straight sight over free
+// cells, so that it is within about a cell of the true shortest path.
+// Infinity when either end is not on a free cell or no path joins them.
 double GridGeodesic(const guidance::OccupancyGrid& grid, const Eigen::Vector2d& from,
                     const Eigen::Vector2d& to);
 

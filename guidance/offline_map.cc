@@ -235,7 +235,9 @@ OfflineMap::OfflineMap(const OccupancyGrid& grid, const OfflineMapParams& params
             edge_of.try_emplace(std::uint64_t(p) << 32 | q, int(edges_.size()));
         if (fresh) {
           edges_.push_back({p, q, e, length, cost});
-        } else if (cost < edges_[it->second].cost) {
+        } else if (cost < edges_[it->second].cost ||
+                   (cost == edges_[it->second].cost &&
+                    width_[e] > width_[edges_[it->second].ellipse])) {
           edges_[it->second].ellipse = e;
           edges_[it->second].cost = cost;
         }
@@ -327,14 +329,27 @@ RouteQuery OfflineMap::Query(const Eigen::Vector2d& start, const Eigen::Vector2d
   };
   const std::vector<int> s_holders = holders(start), g_holders = holders(goal);
   if (s_holders.empty() || g_holders.empty()) return q;
+  // Legs: ellipse i and its end, waypoint i; widened and written to q at the end.
+  std::vector<int> leg_ellipse;
+  std::vector<Eigen::Vector2d> waypoint;
+  const auto finish = [&]() {
+    WidenLegs(start, &leg_ellipse, &waypoint);
+    for (size_t k = 0; k < leg_ellipse.size(); ++k) {
+      q.route.ellipses.push_back(ellipses_[leg_ellipse[k]]);
+      q.route.waypoints.push_back(waypoint[k]);
+    }
+    q.status = RouteStatus::kOk;
+    q.message.clear();
+    q.length_m = 0.0;
+    Eigen::Vector2d from = start;
+    for (const Eigen::Vector2d& w : waypoint) q.length_m += (w - from).norm(), from = w;
+    return q;
+  };
   for (int e : s_holders) {
     if (std::find(g_holders.begin(), g_holders.end(), e) != g_holders.end()) {
-      q.status = RouteStatus::kOk;
-      q.message.clear();
-      q.route.ellipses = {ellipses_[e]};
-      q.route.waypoints = {goal};
-      q.length_m = (goal - start).norm();
-      return q;
+      leg_ellipse = {e};
+      waypoint = {goal};
+      return finish();
     }
   }
   const int v = int(nodes_.size());
@@ -400,20 +415,16 @@ RouteQuery OfflineMap::Query(const Eigen::Vector2d& start, const Eigen::Vector2d
     }
   }
   if (direct_a >= 0) {
-    q.status = RouteStatus::kOk;
-    q.message.clear();
-    q.route.ellipses = {ellipses_[direct_a], ellipses_[direct_b]};
-    q.route.waypoints = {direct_point, goal};
-    q.length_m = best;
-    return q;
+    leg_ellipse = {direct_a, direct_b};
+    waypoint = {direct_point, goal};
+    return finish();
   }
   if (bu < 0) return q;
 
   // Legs: start -> u -> ... -> w -> goal, each inside one ellipse that holds
   // both of its ends; waypoint i ends leg i. The next hop toward w is the
   // neighbour on a shortest path, found by the edge that is tight.
-  std::vector<int> leg_ellipse = {bs->ellipse};
-  std::vector<Eigen::Vector2d> waypoint;
+  leg_ellipse = {bs->ellipse};
   if (bs->via >= 0) {
     waypoint.push_back(bs->via_point);
     leg_ellipse.push_back(bs->via);
@@ -439,17 +450,7 @@ RouteQuery OfflineMap::Query(const Eigen::Vector2d& start, const Eigen::Vector2d
   }
   leg_ellipse.push_back(bg->ellipse);
   waypoint.push_back(goal);
-  WidenLegs(start, &leg_ellipse, &waypoint);
-  for (size_t k = 0; k < leg_ellipse.size(); ++k) {
-    q.route.ellipses.push_back(ellipses_[leg_ellipse[k]]);
-    q.route.waypoints.push_back(waypoint[k]);
-  }
-  q.status = RouteStatus::kOk;
-  q.message.clear();
-  q.length_m = 0.0;
-  Eigen::Vector2d from = start;
-  for (const Eigen::Vector2d& w : waypoint) q.length_m += (w - from).norm(), from = w;
-  return q;
+  return finish();
 }
 
 void OfflineMap::WidenLegs(const Eigen::Vector2d& start, std::vector<int>* leg_ellipse,

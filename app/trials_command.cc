@@ -1,0 +1,176 @@
+// evacsim trials: the Table I sweep (scenes x methods x starts) on J threads,
+// optionally one shard of it; evacsim merge: joins shards into one sweep.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <set>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "app/commands.h"
+#include "engine/atomic_file.h"
+#include "engine/sweep.h"
+
+namespace evacsim::app {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct TrialsOptions {
+  std::vector<std::string> scenes;
+  std::string methods = "context,no-context,hand-off";
+  engine::StartSampling sampling;
+  int jobs = 0;  // 0: one per core
+  std::string shard = "0/1";
+  std::string out = "out/trials";
+};
+
+std::vector<engine::GuidanceMethod> ParseMethods(const std::string& text) {
+  std::vector<engine::GuidanceMethod> methods;
+  std::stringstream in(text);
+  for (std::string name; std::getline(in, name, ',');) {
+    engine::GuidanceMethod m;
+    if (!engine::ParseGuidanceMethod(name, &m)) {
+      throw std::runtime_error("--methods: unknown method '" + name +
+                               "' (context, no-context or hand-off)");
+    }
+    if (std::find(methods.begin(), methods.end(), m) != methods.end()) {
+      throw std::runtime_error("--methods: '" + name + "' is given twice");
+    }
+    methods.push_back(m);
+  }
+  if (methods.empty()) throw std::runtime_error("--methods: no method given");
+  return methods;
+}
+
+void ParseShard(const std::string& text, engine::SweepOptions* options) {
+  int index = 0, count = 0;
+  char slash = 0, extra = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &index, &slash, &count, &extra) != 3 || slash != '/' ||
+      count < 1 || index < 0 || index >= count) {
+    throw std::runtime_error("--shard must be I/N with 0 <= I < N (got '" + text + "')");
+  }
+  options->shard = index;
+  options->shards = count;
+}
+
+void WriteSweep(const fs::path& dir, const std::vector<engine::TrialRow>& rows) {
+  engine::WriteFileAtomically(dir / "results.csv", engine::ResultsCsv(rows));
+  engine::WriteFileAtomically(dir / "summary.json", engine::SweepSummary(rows).dump(2) + "\n");
+  engine::WriteFileAtomically(dir / "table.md", engine::SweepTable(rows));
+}
+
+std::string Clock(double seconds) {
+  char text[32];
+  const int s = int(seconds + 0.5);
+  std::snprintf(text, sizeof text, "%d:%02d", s / 60, s % 60);
+  return text;
+}
+
+void Trials(const TrialsOptions& o) {
+  engine::SweepOptions options;
+  options.methods = ParseMethods(o.methods);
+  options.sampling = o.sampling;
+  options.jobs = o.jobs > 0 ? o.jobs : std::max(1, int(std::thread::hardware_concurrency()));
+  ParseShard(o.shard, &options);
+  options.Validate();
+  std::vector<engine::Scene> scenes;
+  for (const std::string& file : o.scenes) scenes.push_back(engine::LoadScene(file));
+  const fs::path out(o.out);
+  engine::EnsureWritableDirectory(out);  // before the sweep, not after it
+
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto elapsed = [&]() {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  int failed = 0;
+  const auto progress = [&](const engine::TrialRow& row, int done, int total) {
+    failed += row.summary.reached ? 0 : 1;
+    const double t = elapsed();
+    std::fprintf(stderr,
+                 "trials: %d/%d (%d not reached) %s start %d %s: %s in %.1f s; elapsed %s, "
+                 "eta %s\n",
+                 done, total, failed, row.scene.c_str(), row.start, engine::ToString(row.method),
+                 row.summary.reached ? "reached" : "not reached", row.summary.tmt_s,
+                 Clock(t).c_str(), Clock(t / done * (total - done)).c_str());
+  };
+  const std::vector<engine::TrialRow> rows = engine::RunSweep(scenes, options, progress);
+  WriteSweep(out, rows);
+  const double wall = elapsed();
+  std::printf("%s", engine::SweepTable(rows).c_str());
+  std::printf("wrote results.csv, summary.json and table.md to %s\n", out.string().c_str());
+  nlohmann::ordered_json j;
+  j["trials"] = rows.size();
+  j["jobs"] = options.jobs;
+  j["shard"] = o.shard;
+  j["wall_s"] = wall;
+  j["trials_per_minute"] = wall > 0.0 ? 60.0 * double(rows.size()) / wall : 0.0;
+  j["not_reached"] = failed;
+  std::printf("%s\n", j.dump().c_str());
+}
+
+struct MergeOptions {
+  std::vector<std::string> dirs;
+  std::string out;
+};
+
+void Merge(const MergeOptions& o) {
+  std::vector<engine::TrialRow> rows;
+  for (const std::string& dir : o.dirs) {
+    const fs::path file = fs::path(dir) / "results.csv";
+    std::ifstream in(file, std::ios::binary);
+    if (!in) throw std::runtime_error(file.string() + ": cannot open");
+    std::ostringstream text;
+    text << in.rdbuf();
+    for (engine::TrialRow& r : engine::ParseResultsCsv(text.str(), file.string())) {
+      rows.push_back(std::move(r));
+    }
+  }
+  std::sort(rows.begin(), rows.end(),
+            [](const engine::TrialRow& a, const engine::TrialRow& b) { return a.trial < b.trial; });
+  for (size_t i = 1; i < rows.size(); ++i) {
+    if (rows[i].trial == rows[i - 1].trial) {
+      throw std::runtime_error("trial " + std::to_string(rows[i].trial) +
+                               " is in more than one shard");
+    }
+  }
+  const fs::path out(o.out);
+  engine::EnsureWritableDirectory(out);
+  WriteSweep(out, rows);
+  std::printf("%s", engine::SweepTable(rows).c_str());
+  std::printf("merged %zu trials from %zu folders into %s\n", rows.size(), o.dirs.size(),
+              out.string().c_str());
+}
+
+}  // namespace
+
+void AddTrialsCommand(CLI::App& app) {
+  auto o = std::make_shared<TrialsOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "trials", "Run the Table I sweep: every method from K seeded starts of each scene");
+  cmd->add_option("scenes", o->scenes, "Scene files (YAML)")->required();
+  cmd->add_option("--methods", o->methods, "Comma-separated methods")->capture_default_str();
+  cmd->add_option("--starts", o->sampling.count, "Start poses per scene")->capture_default_str();
+  cmd->add_option("--min-distance", o->sampling.min_exit_distance_m,
+                  "Least straight-line distance (m) from a start to the exit")
+      ->capture_default_str();
+  cmd->add_option("--jobs,-j", o->jobs, "Threads (default: one per core)");
+  cmd->add_option("--shard", o->shard, "Run only trial numbers t with t % N == I")
+      ->capture_default_str();
+  cmd->add_option("--out", o->out, "Output folder")->capture_default_str();
+  cmd->callback([o]() { Trials(*o); });
+
+  auto m = std::make_shared<MergeOptions>();
+  CLI::App* merge = app.add_subcommand("merge", "Join the output folders of trial shards");
+  merge->add_option("dirs", m->dirs, "Shard output folders")->required();
+  merge->add_option("--out", m->out, "Output folder")->required();
+  merge->callback([m]() { Merge(*m); });
+}
+
+}  // namespace evacsim::app
