@@ -27,8 +27,9 @@ struct StartSampling {
   double gap_m = 1.5;
   // Starts are drawn uniformly over the free cells at least this far (in a
   // straight line) from the exit. The paper's starts average 45.5 m from the
-  // exit of a 54 m square map, so they cannot be uniform over the map.
-  double min_exit_distance_m = 30.0;
+  // exit of a 54 m square map, so they cannot be uniform over the map; 38 m
+  // gives means of 45.1-45.7 m on our simple, maze and forest.
+  double min_exit_distance_m = 38.0;
   void Validate() const;  // throws std::invalid_argument naming the field
 };
 
