@@ -33,7 +33,10 @@ void RouteFollower::Update(const Eigen::Vector2d& agent, NmpcInput* input) {
   Eigen::Vector2d target;
   if (input->human_lost) {
     const Eigen::Vector2d& rejoin = input->rejoin_point;
-    while (leg_ > 0 && !e[leg_].Contains(rejoin) && e[leg_ - 1].Contains(agent)) --leg_;
+    while (leg_ > 0 && (!e[leg_].Contains(rejoin) || !e[leg_].Contains(agent)) &&
+           e[leg_ - 1].Contains(agent)) {
+      --leg_;
+    }
     const bool here = leg_ == 0 || e[leg_].Contains(rejoin);
     target = here ? rejoin : route_.waypoints[leg_ - 1];
     input->next = e[std::max(leg_ - 1, 0)];
@@ -44,7 +47,12 @@ void RouteFollower::Update(const Eigen::Vector2d& agent, NmpcInput* input) {
       return e[i].Contains(view) && !e[i + 1].Contains(view) &&
              !(i + 2 < legs() && e[i + 2].Contains(view));
     };
-    while (leg_ + 1 < legs() && e[leg_ + 1].Contains(agent) && !behind_pair(leg_)) ++leg_;
+    // The agent must stay inside the current ellipse (the NMPC holds the
+    // first stretch of the horizon there), so a leg it has left is not held.
+    while (leg_ + 1 < legs() && e[leg_ + 1].Contains(agent) &&
+           (!behind_pair(leg_) || !e[leg_].Contains(agent))) {
+      ++leg_;
+    }
     while (leg_ > 0 && e[leg_ - 1].Contains(agent) && behind_pair(leg_ - 1)) --leg_;
     target = route_.waypoints[leg_];
     input->next = e[std::min(leg_ + 1, legs() - 1)];

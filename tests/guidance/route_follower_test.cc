@@ -120,6 +120,37 @@ TEST(RouteFollowerTest, KeepsTheViewpointInTheEllipsesItOffers) {
   EXPECT_EQ(f.leg(), 0);
 }
 
+TEST(RouteFollowerTest, NeverHoldsALegTheAgentHasLeft) {
+  // The NMPC keeps the start of the horizon in the current ellipse, so an
+  // agent outside it has no feasible plan: the leg moves on even for a
+  // viewpoint behind, and a retreat steps back once the agent has left.
+  RouteFollower f(ThreeLegs(), 3.0, 2.0);
+  NmpcInput in;
+  in.human = {3.0, 0.0};  // viewpoint (5, 0): in ellipse 0 only
+  in.human_yaw = 0.0;
+  f.Update({7.0, 0.0}, &in);
+  EXPECT_EQ(f.leg(), 0);       // held: the agent is still inside ellipse 0
+  f.Update({10.0, 0.0}, &in);  // ellipse 0 ends at 9.5
+  EXPECT_EQ(f.leg(), 1);
+  EXPECT_TRUE(in.current.Contains({10.0, 0.0}));
+  in.human_lost = true;
+  in.rejoin_point = {12.0, 0.0};  // in ellipse 1: no retreat needed by itself
+  f.Update({15.0, 0.0}, &in);     // inside ellipse 2 too, but a lost agent does not move on
+  EXPECT_EQ(f.leg(), 1);
+  f.Update({7.0, 0.0}, &in);  // in ellipses 0 and 1, the rejoin point in 1: stays
+  EXPECT_EQ(f.leg(), 1);
+  RouteFollower g(ThreeLegs(), 3.0, 2.0);
+  in.human_lost = false;
+  in.human = {12.0, 0.0};
+  g.Update({13.0, 0.0}, &in);
+  ASSERT_EQ(g.leg(), 1);
+  in.human_lost = true;
+  in.rejoin_point = {12.0, 0.0};
+  g.Update({5.0, 0.0}, &in);  // drifted out of ellipse 1 into ellipse 0
+  EXPECT_EQ(g.leg(), 0);
+  EXPECT_TRUE(in.current.Contains({5.0, 0.0}));
+}
+
 TEST(RouteFollowerTest, RejectsBadRoutes) {
   EXPECT_THROW(RouteFollower(Route{}, 3.0, 2.0), std::invalid_argument);
   Route r = ThreeLegs();
