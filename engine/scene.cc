@@ -307,7 +307,6 @@ void ReadGuidance(const Reader& r, const Field& map, SceneGuidance* g) {
               "context_sum"});
   if (const Field f = Reader::Get(map, "method")) {
     const std::string text = r.String(f, "guidance.method");
-    if (text == "hand-off") r.Fail(f.line, "'guidance.method' hand-off is not supported yet");
     if (!ParseGuidanceMethod(text, &g->method)) {
       r.Fail(f.line,
              "'guidance.method' must be context, no-context or hand-off (got '" + text + "')");

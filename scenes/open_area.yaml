@@ -30,8 +30,10 @@ start:
 
 # The guide: a viewpoint-constrained NMPC (DESIGN.md, "The method").
 guidance:
-  method: context          # context | no-context (no-context sets context_sum to 0)
+  method: context          # context | no-context | hand-off (no-context sets context_sum to 0;
+                           # hand-off: no UAV, the person follows checkpoints on the route)
   viewpoint_distance: 2.0  # r: the viewpoint is this far ahead of the person (m)
+  viewpoint_margin: 0.5    # ...but stays this far short of the first wall in its sight (m)
   control_weight: 0.1      # g: weight of |u|^2
   lookahead: 3.0           # the sequential goal is held at most this far ahead (m)
   beta: 4.0                # sigmoid steepness

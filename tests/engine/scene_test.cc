@@ -469,5 +469,17 @@ TEST(SceneHandoff, MethodParsesAndTheHumanPathRunsFromTheHumanToTheExit) {
   EXPECT_EQ(setup.config.context_sum, 0.0);  // no guide, no context
 }
 
+TEST(SceneHandoff, TheSceneCanNameTheMethod) {
+  const Scene scene = ParseScene(
+      "world: {ellipses: [{center: [0, 0], axes: [6, 3]}]}\n"
+      "goal: [3, 0]\n"
+      "start: {human: [-2, 0, 0], uav: [-0.5, 0, 0]}\n"
+      "guidance: {method: hand-off, viewpoint_margin: 0.3}\n",
+      "handoff.yaml");
+  EXPECT_EQ(scene.guidance.method, GuidanceMethod::kHandoff);
+  EXPECT_EQ(scene.guidance.viewpoint_margin_m, 0.3);
+  EXPECT_EQ(MakeTrialSetup(scene).config.viewpoint_margin_m, 0.3);
+}
+
 }  // namespace
 }  // namespace evacsim::engine
