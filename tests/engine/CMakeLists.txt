@@ -2,6 +2,7 @@
 evacsim_test_binary(engine_tests integration
   atomic_file_test.cc
   cone_human_test.cc
+  geodesic_test.cc
   grid_world_test.cc
   handoff_test.cc
   map_generators_test.cc
@@ -10,7 +11,9 @@ evacsim_test_binary(engine_tests integration
   png_writer_test.cc
   raster_test.cc
   scene_test.cc
+  sweep_test.cc
   trajectory_log_test.cc
   trial_test.cc
+  worker_pool_test.cc
   world_scenes_test.cc)
 target_link_libraries(engine_tests PRIVATE GTest::gmock ZLIB::ZLIB)
