@@ -84,6 +84,13 @@ void Trials(const TrialsOptions& o) {
   for (const std::string& file : o.scenes) scenes.push_back(engine::LoadScene(file));
   const fs::path out(o.out);
   engine::EnsureWritableDirectory(out);  // before the sweep, not after it
+  std::string seeds;
+  for (const engine::Scene& s : scenes) {
+    seeds += (seeds.empty() ? "" : ", ") + s.file + " seed " + std::to_string(s.sim.seed);
+  }
+  std::fprintf(stderr, "evacsim trials: %s; methods %s, %d starts, %d jobs, shard %s, out %s\n",
+               seeds.c_str(), o.methods.c_str(), options.sampling.count, options.jobs,
+               o.shard.c_str(), out.string().c_str());
 
   const auto t0 = std::chrono::steady_clock::now();
   const auto elapsed = [&]() {
@@ -134,10 +141,16 @@ void Merge(const MergeOptions& o) {
   }
   std::sort(rows.begin(), rows.end(),
             [](const engine::TrialRow& a, const engine::TrialRow& b) { return a.trial < b.trial; });
-  for (size_t i = 1; i < rows.size(); ++i) {
-    if (rows[i].trial == rows[i - 1].trial) {
+  // The trials of a whole sweep are numbered 0..T-1: a gap is a missing
+  // shard (or shards of different sweeps).
+  for (size_t i = 0; i < rows.size(); ++i) {
+    if (i > 0 && rows[i].trial == rows[i - 1].trial) {
       throw std::runtime_error("trial " + std::to_string(rows[i].trial) +
                                " is in more than one shard");
+    }
+    if (rows[i].trial != int(i)) {
+      throw std::runtime_error("trial " + std::to_string(i) +
+                               " is in no shard given (is a shard missing?)");
     }
   }
   const fs::path out(o.out);
@@ -160,7 +173,7 @@ void AddTrialsCommand(CLI::App& app) {
   cmd->add_option("--min-distance", o->sampling.min_exit_distance_m,
                   "Least straight-line distance (m) from a start to the exit")
       ->capture_default_str();
-  cmd->add_option("--jobs,-j", o->jobs, "Threads (default: one per core)");
+  cmd->add_option("--jobs,-j", o->jobs, "Worker processes (default: one per core)");
   cmd->add_option("--shard", o->shard, "Run only trial numbers t with t % N == I")
       ->capture_default_str();
   cmd->add_option("--out", o->out, "Output folder")->capture_default_str();

@@ -550,6 +550,15 @@ TrialSetup MakeTrialSetup(const Scene& scene, const WorldModel& model) {
       return q.route;
     };
     setup.route = route_from(scene.uav_start.position, scene.lines.uav_start, "start.uav");
+    // The NMPC keeps the UAV inside the route's ellipses from the first step,
+    // so a start in the few percent of free space the cover leaves out (thin
+    // gaps along walls) has no feasible plan at all.
+    if (!setup.route.ellipses.front().Contains(scene.uav_start.position)) {
+      throw fail(scene.lines.uav_start,
+                 "start.uav " + Format(scene.uav_start.position) +
+                     " is in no free-space ellipse of the offline map (too near an obstacle "
+                     "for the planner; move it toward the middle of the free space)");
+    }
     from_human =
         route_from(scene.human_start.position, scene.lines.human_start, "start.human").waypoints;
     if (scene.guidance.method == GuidanceMethod::kContext) {

@@ -25,7 +25,9 @@ std::uint64_t SplitMix64(std::uint64_t x) {
 
 void Check(const char* name, double v, bool ok) {
   if (!std::isfinite(v) || !ok) {
-    throw std::invalid_argument(std::string(name) + " is invalid (got " + std::to_string(v) + ")");
+    std::ostringstream text;
+    text << name << " is invalid (got " << v << ")";
+    throw std::invalid_argument(text.str());
   }
 }
 
@@ -93,7 +95,8 @@ StartPose SampleStart(const Scene& scene, const WorldModel& model, const StartSa
     const double angle = 2.0 * M_PI * unit(rng) - M_PI;
     const Eigen::Vector2d uav =
         human + sampling.gap_m * Eigen::Vector2d(std::cos(angle), std::sin(angle));
-    if (model.world->UavCollides(human) || model.world->UavCollides(uav) ||
+    if ((human - scene.goal).norm() < sampling.min_exit_distance_m ||
+        model.world->UavCollides(human) || model.world->UavCollides(uav) ||
         !model.world->LineOfSight(human, uav)) {
       continue;
     }

@@ -40,6 +40,7 @@ std::string OneLine(std::string text) {
 
 WorkerPool::WorkerPool(int workers, std::size_t count,
                        const std::function<std::string(std::size_t)>& task) {
+  if (workers < 1) throw std::invalid_argument("a worker pool needs at least one worker");
   void* shared =
       mmap(nullptr, sizeof(Counter), PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
   if (shared == MAP_FAILED) throw std::runtime_error(std::string("mmap: ") + std::strerror(errno));

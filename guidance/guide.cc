@@ -31,15 +31,28 @@ void Guide::Reset() {
   command_ = {};
 }
 
-const GuideCommand& Guide::Step(const NmpcInput& input, double since_last_s) {
+const GuideCommand& Guide::Step(const NmpcInput& given, double since_last_s) {
   ++stats_.steps;
   if (has_plan_) plan_age_s_ += std::isfinite(since_last_s) ? std::max(0.0, since_last_s) : 0.0;
   const int slot = has_plan_ ? 1 - plan_ : plan_;
 
-  if (!CheckInput(input).empty()) {
+  if (!CheckInput(given).empty()) {
     ++stats_.invalid_inputs;
     command_.status = SolveStatus::kInvalidInput;
   } else {
+    // An agent outside its current ellipse (it flew a fallback plan across
+    // an ellipse switch) has no feasible plan: the first stretch of the
+    // horizon must lie in that ellipse. It is grown about its centre until
+    // it holds the agent (at level 0.99), for this solve only; the knots from the
+    // switch step on are held in the next ellipse as given, which leads the
+    // agent back into the map's free space.
+    const double level = given.current.Level(given.initial.head<2>());
+    if (level > 1.0) {
+      regrown_ = given;
+      regrown_.current.shape *= kRegrowLevel / level;
+      ++stats_.regrown;
+    }
+    const NmpcInput& input = level > 1.0 ? regrown_ : given;
     if (has_plan_ && warm_start_) {
       ShiftIterate(problem_, results_[plan_].iterate, plan_age_s_, input.initial, &start_);
       // Multipliers belong to one ellipse assignment and one viewpoint rule;
@@ -86,7 +99,7 @@ const GuideCommand& Guide::Step(const NmpcInput& input, double since_last_s) {
       has_plan_ = false;
       ++stats_.brakes;
       command_.source = CommandSource::kBrake;
-      Brake(input.initial);
+      Brake(given.initial);
     }
   }
   command_.control = ControlAt(0.0);

@@ -30,6 +30,7 @@ struct GuideStats {
   int fallbacks = 0;     // periods not flown on a fresh plan (kFallbackPlan + kBrake)
   int brakes = 0;
   int invalid_inputs = 0;
+  int regrown = 0;  // solves with the current ellipse grown to hold the agent (Step)
 };
 
 class Guide {
@@ -59,7 +60,9 @@ class Guide {
  private:
   void Brake(const unicycle::State& state);
 
+  static constexpr double kRegrowLevel = 0.99;  // the agent's level in a grown ellipse
   NmpcProblem problem_;
+  NmpcInput regrown_;
   std::unique_ptr<NmpcSolver> solver_;
   SolveResult results_[2];  // the plan flown and the one being solved
   int plan_ = 0, last_ = 0;

@@ -29,7 +29,7 @@ struct OfflineMapParams {
   // inside the leg's ellipse; pure lengths route along walls through slivers
   // (0.1 m wide in a 3 m corridor) where the agent cannot step aside to the
   // person's viewpoint. 0: the paper's plain shortest path.
-  double narrow_penalty = 1.0;
+  double narrow_penalty = 4.0;
   double wide_m = 1.0;
   TurnParams turns;
 

@@ -1,5 +1,6 @@
 #include "guidance/route_follower.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -28,13 +29,21 @@ RouteFollower::RouteFollower(Route route, double lookahead_m, double viewpoint_d
   }
 }
 
+namespace {
+// An agent this far outside an ellipse (in level) counts as inside: the NMPC
+// meets its ellipse constraints to Ipopt's tolerance, and an agent pressed
+// against the boundary of the next ellipse sits just outside it in floating
+// point, where a strict test would never move the leg on.
+constexpr double kOnBoundary = 1e-3;
+}  // namespace
+
 void RouteFollower::Update(const Eigen::Vector2d& agent, NmpcInput* input) {
   const auto& e = route_.ellipses;
   Eigen::Vector2d target;
   if (input->human_lost) {
     const Eigen::Vector2d& rejoin = input->rejoin_point;
-    while (leg_ > 0 && (!e[leg_].Contains(rejoin) || !e[leg_].Contains(agent)) &&
-           e[leg_ - 1].Contains(agent)) {
+    while (leg_ > 0 && (!e[leg_].Contains(rejoin) || !e[leg_].Contains(agent, kOnBoundary)) &&
+           e[leg_ - 1].Contains(agent, kOnBoundary)) {
       --leg_;
     }
     const bool here = leg_ == 0 || e[leg_].Contains(rejoin);
@@ -49,19 +58,41 @@ void RouteFollower::Update(const Eigen::Vector2d& agent, NmpcInput* input) {
     };
     // The agent must stay inside the current ellipse (the NMPC holds the
     // first stretch of the horizon there), so a leg it has left is not held.
-    while (leg_ + 1 < legs() && e[leg_ + 1].Contains(agent) &&
-           (!behind_pair(leg_) || !e[leg_].Contains(agent))) {
+    while (leg_ + 1 < legs() && e[leg_ + 1].Contains(agent, kOnBoundary) &&
+           (!behind_pair(leg_) || !e[leg_].Contains(agent, kOnBoundary))) {
       ++leg_;
     }
-    while (leg_ > 0 && e[leg_ - 1].Contains(agent) && behind_pair(leg_ - 1)) --leg_;
+    while (leg_ > 0 && e[leg_ - 1].Contains(agent, kOnBoundary) && behind_pair(leg_ - 1)) --leg_;
     target = route_.waypoints[leg_];
     input->next = e[std::min(leg_ + 1, legs() - 1)];
   }
   input->current = e[leg_];
-  const Eigen::Vector2d to_goal = target - agent;
-  const double dist = to_goal.norm();
-  input->goal =
-      dist > lookahead_m_ ? Eigen::Vector2d(agent + to_goal * (lookahead_m_ / dist)) : target;
+  const Eigen::Vector2d to_target = target - agent;
+  const double dist = to_target.norm();
+  if (input->human_lost || dist > lookahead_m_) {
+    input->goal =
+        dist > lookahead_m_ ? Eigen::Vector2d(agent + to_target * (lookahead_m_ / dist)) : target;
+    return;
+  }
+  // Leading: the goal is lookahead_m along the route, on past a nearer
+  // waypoint into the next leg (whose segment lies in the next ellipse), if
+  // the straight way there stays inside the two ellipses. A goal at a near
+  // waypoint (often where the person already stands) balances the viewpoint
+  // pull with the UAV short of the next ellipse, within the person's stop
+  // distance; a goal whose straight way leaves the ellipses pins the UAV
+  // against the current one's boundary away from the overlap.
+  input->goal = target;
+  if (leg_ + 1 >= legs()) return;
+  const Eigen::Vector2d step = route_.waypoints[leg_ + 1] - target;
+  const double len = step.norm();
+  if (len < 1e-9) return;
+  const Eigen::Vector2d carrot = target + step * (std::min(len, lookahead_m_ - dist) / len);
+  const int samples = int(std::ceil((carrot - agent).norm() / 0.1));
+  for (int i = 1; i <= samples; ++i) {
+    const Eigen::Vector2d p = agent + (carrot - agent) * (double(i) / samples);
+    if (!input->current.Contains(p) && !input->next.Contains(p)) return;
+  }
+  input->goal = carrot;
 }
 
 }  // namespace evacsim::guidance

@@ -115,8 +115,12 @@ void ExpectFinishedTrials(const Output& o, const fs::path& out, int trials, int 
                           const std::string& shard) {
   ASSERT_EQ(o.exit_code, 0) << o.err;
   EXPECT_EQ(ListDir(out), kSweepFiles);  // and no temporaries
-  // A progress line per trial on stderr, counting up.
-  const std::vector<std::string> err = Lines(o.err);
+  // The seeds and settings first, then a progress line per trial, counting up.
+  std::vector<std::string> err = Lines(o.err);
+  ASSERT_FALSE(err.empty());
+  EXPECT_THAT(err[0], StartsWith("evacsim trials: "));
+  EXPECT_THAT(err[0], HasSubstr("seed 3"));
+  err.erase(err.begin());
   ASSERT_EQ(err.size(), size_t(trials)) << o.err;
   for (int k = 0; k < trials; ++k) {
     EXPECT_THAT(err[k], StartsWith("trials: " + std::to_string(k + 1) + "/" +
@@ -228,7 +232,11 @@ void ExpectFailsCleanly(const std::string& args, const fs::path& out,
                         const std::vector<std::string>& needles, bool out_may_exist = false) {
   const Output o = Evacsim(args);
   EXPECT_NE(o.exit_code, 0) << args;
-  const std::vector<std::string> lines = Lines(o.err);
+  std::vector<std::string> lines = Lines(o.err);
+  // A sweep that started has printed its settings line first.
+  if (out_may_exist && !lines.empty() && lines[0].rfind("evacsim trials: ", 0) == 0) {
+    lines.erase(lines.begin());
+  }
   ASSERT_EQ(lines.size(), 1u) << args << "\n" << o.err;
   EXPECT_THAT(lines[0], StartsWith("evacsim: ")) << args;
   for (const std::string& needle : needles) EXPECT_THAT(lines[0], HasSubstr(needle)) << args;
@@ -325,7 +333,7 @@ std::string TwoRowCsv() {
       "mpc_median_ms,mpc_p95_ms,steps,solves,fallbacks,brakes\n";
   return header +
          "0,s.yaml,context,0,11,-5,1,0,-3.5,1,0,8,1,7.3,1,0,8.2,0.89,6.9,9.7,73,73,0,0\n"
-         "2,s.yaml,hand-off,0,11,-5,1,0,-3.5,1,0,8,1,9.5,,0,8.2,1.15,0,0,95,0,0,0\n";
+         "1,s.yaml,hand-off,0,11,-5,1,0,-3.5,1,0,8,1,9.5,,0,8.2,1.15,0,0,95,0,0,0\n";
 }
 
 TEST(TrialsCliBadInput, MergeOfAFolderWithoutResults) {
@@ -342,6 +350,16 @@ TEST(TrialsCliBadInput, MergeOfAFolderWithoutResults) {
   const Output o = Evacsim("merge " + Quote(dir / "good") + " --out " + Quote(dir / "m"));
   ASSERT_EQ(o.exit_code, 0) << o.err;
   EXPECT_EQ(ReadText(dir / "m" / "results.csv"), TwoRowCsv());
+}
+
+TEST(TrialsCliBadInput, MergeWithAMissingShard) {
+  const TempDir dir;
+  fs::create_directories(dir / "s0");
+  std::string text = TwoRowCsv();  // trials 0 and 1: trial 1 becomes 2, so 1 is missing
+  text.replace(text.find("\n1,s.yaml") + 1, 1, "2");
+  WriteText(dir / "s0" / "results.csv", text);
+  ExpectFailsCleanly("merge " + Quote(dir / "s0") + " --out " + Quote(dir / "m"), dir / "m",
+                     {"trial 1 is in no shard given"});
 }
 
 TEST(TrialsCliBadInput, MergeOfTheSameShardTwice) {

@@ -1185,7 +1185,7 @@ TEST(OfflineMapInputTest, NoNarrowPenaltyMakesEdgeCostsTheLengths) {
   int dearer = 0;
   for (const RouteEdge& e : penalised.edges()) {
     EXPECT_GE(e.cost, e.length);
-    EXPECT_LE(e.cost, 2.0 * e.length + 1e-12);  // at most 1 + narrow_penalty
+    EXPECT_LE(e.cost, (1.0 + OfflineMapParams{}.narrow_penalty) * e.length + 1e-12);
     dearer += e.cost > e.length;
   }
   EXPECT_GT(dearer, 0);

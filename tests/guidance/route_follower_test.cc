@@ -43,7 +43,8 @@ TEST(RouteFollowerTest, HandsCurrentAndNextEllipsesAndANearGoal) {
 
   Follow(f, {6.0, 0.0}, &in);  // in ellipse 0 only (ellipse 1 starts at 6.5)
   EXPECT_EQ(f.leg(), 0);
-  EXPECT_NEAR((in.goal - Eigen::Vector2d(8.0, 0.0)).norm(), 0.0, 1e-12);  // within reach
+  // The waypoint (8, 0) is 2 m away: the goal goes on 1 m along the next leg.
+  EXPECT_NEAR((in.goal - Eigen::Vector2d(9.0, 0.0)).norm(), 0.0, 1e-12);
 
   Follow(f, {7.0, 0.0}, &in);  // inside the next ellipse: the next leg
   EXPECT_EQ(f.leg(), 1);
@@ -118,6 +119,25 @@ TEST(RouteFollowerTest, KeepsTheViewpointInTheEllipsesItOffers) {
   in.viewpoint_reach = 0.5;  // viewpoint (3.5, 0), in ellipse 0 only
   f.Update({7.0, 0.0}, &in);
   EXPECT_EQ(f.leg(), 0);
+}
+
+TEST(RouteFollowerTest, TheGoalGoesPastANearWaypointOnlyAlongAWayInsideTheEllipses) {
+  // An L: a 1 m band along x, then a 1 m band along y, overlapping at (8.5, 0).
+  Route r;
+  r.ellipses = {EllipseFromAxes({4.0, 0.0}, 5.5, 0.5), EllipseFromAxes({8.5, 5.0}, 0.5, 5.5)};
+  r.waypoints = {{8.5, 0.0}, {8.5, 9.0}};
+  RouteFollower f(r, 3.0, 2.0);
+  NmpcInput in;
+  // 2.5 m from the waypoint; 0.5 m on up the second leg is (8.5, 0.5), but
+  // the straight way there cuts the corner outside both bands: the goal
+  // stays at the waypoint, in the overlap.
+  Follow(f, {6.0, 0.0}, &in);
+  ASSERT_EQ(f.leg(), 0);
+  EXPECT_NEAR((in.goal - Eigen::Vector2d(8.5, 0.0)).norm(), 0.0, 1e-12);
+  // From inside the overlap the way up is clear: the goal moves on.
+  Follow(f, {8.5, -0.3}, &in);
+  EXPECT_EQ(f.leg(), 1);
+  EXPECT_NEAR((in.goal - Eigen::Vector2d(8.5, 2.7)).norm(), 0.0, 1e-9);
 }
 
 TEST(RouteFollowerTest, NeverHoldsALegTheAgentHasLeft) {
