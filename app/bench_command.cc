@@ -15,6 +15,8 @@
 #include "engine/ellipse_world.h"
 #include "engine/map_generators.h"
 #include "engine/map_server.h"
+#include "engine/scene.h"
+#include "engine/sweep.h"
 #include "engine/trial.h"
 #include "guidance/offline_map.h"
 #include "guidance/warm_start.h"
@@ -233,12 +235,47 @@ void RunMapBench(const std::string& depot, int repeats, int queries, std::uint64
 
 }  // namespace
 
+// A small Table I sweep: trials per minute on `jobs` workers, and the full
+// sweep (3 scenes x 3 methods x 40 starts) that rate implies.
+void RunTrialsBench(const std::vector<std::string>& files, int starts, int jobs,
+                    double min_distance) {
+  std::vector<engine::Scene> scenes;
+  for (const std::string& f : files) scenes.push_back(engine::LoadScene(f));
+  engine::SweepOptions options;
+  options.sampling.count = starts;
+  options.sampling.min_exit_distance_m = min_distance;
+  options.jobs = jobs;
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::vector<engine::TrialRow> rows = engine::RunSweep(scenes, options);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  double simulated = 0.0;
+  int reached = 0;
+  for (const engine::TrialRow& r : rows) {
+    simulated += r.summary.tmt_s;
+    reached += r.summary.reached ? 1 : 0;
+  }
+  const double per_minute = 60.0 * double(rows.size()) / wall;
+  std::printf(
+      "%zu trials (%d reached) on %d jobs in %.1f s: %.1f trials per minute, %.1f "
+      "simulated seconds per second\n",
+      rows.size(), reached, jobs, wall, per_minute, simulated / wall);
+  nlohmann::ordered_json j;
+  j["trials"] = rows.size();
+  j["reached"] = reached;
+  j["jobs"] = jobs;
+  j["wall_s"] = wall;
+  j["trials_per_minute"] = per_minute;
+  j["simulated_s_per_wall_s"] = simulated / wall;
+  j["full_sweep_min"] = 3 * 3 * 40 / per_minute;
+  std::printf("%s\n", j.dump().c_str());
+}
+
 void AddBenchCommand(CLI::App& app) {
   CLI::App* bench = app.add_subcommand("bench", "Benchmarks; the last stdout line is JSON");
   bench->require_subcommand(0, 1);
   bench->callback([bench] {
     if (bench->get_subcommands().empty()) {
-      throw CLI::ValidationError("bench needs a benchmark: mpc or map");
+      throw CLI::ValidationError("bench needs a benchmark: mpc, map or trials");
     }
   });
   CLI::App* mpc = bench->add_subcommand(
@@ -274,6 +311,20 @@ void AddBenchCommand(CLI::App& app) {
   map->add_option("--seed", map_seed, "Seed of the maze and the query points")
       ->capture_default_str();
   map->callback([] { RunMapBench(depot, repeats, queries, map_seed); });
+
+  CLI::App* trials = bench->add_subcommand(
+      "trials", "Throughput of evacsim trials: a small seeded sweep of every method");
+  static std::vector<std::string> trial_scenes = {"scenes/simple.yaml", "scenes/maze.yaml",
+                                                  "scenes/forest.yaml"};
+  static int trial_starts = 4, trial_jobs = 2;
+  static double trial_min_distance = engine::StartSampling{}.min_exit_distance_m;
+  trials->add_option("scenes", trial_scenes, "Scene files")->capture_default_str();
+  trials->add_option("--starts", trial_starts, "Starts per scene")->capture_default_str();
+  trials->add_option("--jobs", trial_jobs, "Worker processes")->capture_default_str();
+  trials->add_option("--min-distance", trial_min_distance, "Least start distance to the exit (m)")
+      ->capture_default_str();
+  trials->callback(
+      [] { RunTrialsBench(trial_scenes, trial_starts, trial_jobs, trial_min_distance); });
   mpc->callback([] {
     for (const std::string& kv : ipopt_options) {
       const size_t eq = kv.find('=');

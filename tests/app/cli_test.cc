@@ -229,6 +229,24 @@ TEST(Cli, VideoThatCannotBeWrittenFailsAndLeavesNothing) {
   EXPECT_EQ(names, (std::vector<std::string>{"o", "short.yaml", "v"}));
 }
 
+TEST(Cli, BenchTrialsPrintsItsThroughputAsJson) {
+  const TempDir dir;
+  const std::string scene = WriteShortScene(dir);
+  const Output o =
+      Evacsim("bench trials " + Quote(scene) + " --starts 1 --jobs 2 --min-distance 2");
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  const std::vector<std::string> lines = Lines(o.out);
+  ASSERT_FALSE(lines.empty());
+  const nlohmann::json j = nlohmann::json::parse(lines.back());
+  EXPECT_EQ(j.at("trials"), 3);  // one start, three methods
+  EXPECT_EQ(j.at("jobs"), 2);
+  EXPECT_GT(j.at("wall_s").get<double>(), 0.0);
+  EXPECT_NEAR(j.at("trials_per_minute").get<double>(), 60.0 * 3 / j.at("wall_s").get<double>(),
+              1e-9);
+  EXPECT_NEAR(j.at("full_sweep_min").get<double>(), 360.0 / j.at("trials_per_minute").get<double>(),
+              1e-9);
+}
+
 TEST(Cli, SceneWithAnUnknownKeyFailsAndWritesNothing) {
   const TempDir dir;
   const std::string scene = WriteShortScene(dir, "human: {speeed: 2}\n");

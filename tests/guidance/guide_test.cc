@@ -86,6 +86,35 @@ TEST(GuideTest, FreshPlanIsFlownAndItsFirstOrderHoldIsTheControl) {
   EXPECT_EQ(guide.stats().fallbacks, 0);
 }
 
+TEST(GuideTest, AnAgentOutsideItsEllipseGetsItGrownForTheSolve) {
+  // The agent at (2, 0) is 20 % outside the current ellipse (it drifted on a
+  // fallback plan); the next ellipse holds it and leads on.
+  NmpcInput in = LeadInput();
+  in.current = EllipseFromAxes({0.0, 0.0}, 2.0 / std::sqrt(1.2), 1.0);
+  in.next = EllipseFromAxes({6.0, 0.0}, 5.0, 1.5);
+  ASSERT_NEAR(in.current.Level(in.initial.head<2>()), 1.2, 1e-12);
+  Guide guide(NmpcParams{}, MakeTestSolver());
+  const GuideCommand& cmd = guide.Step(in, 0.1);
+  EXPECT_EQ(cmd.status, SolveStatus::kSuccess) << ToString(cmd.status);
+  EXPECT_EQ(cmd.source, CommandSource::kPlan);
+  EXPECT_EQ(guide.stats().regrown, 1);
+  // The grown ellipse is the one solved: the agent at level 0.99 in it, same
+  // centre; the given one is untouched.
+  const Ellipse& solved = guide.problem().input().current;
+  EXPECT_EQ(solved.center, in.current.center);
+  EXPECT_NEAR(solved.Level(in.initial.head<2>()), 0.99, 1e-12);
+  // The knots from the switch step on are in the next ellipse as given.
+  const SolveResult& plan = *guide.plan();
+  for (int k = guide.problem().switch_step(); k < plan.states.cols(); ++k) {
+    EXPECT_LE(in.next.Level(plan.states.col(k).head<2>()), 1.0 + 1e-6) << k;
+  }
+  // Inside its ellipse the agent's input is solved as given.
+  in.current = EllipseFromAxes({0.0, 0.0}, 4.0, 1.0);
+  guide.Step(in, 0.1);
+  EXPECT_EQ(guide.stats().regrown, 1);
+  EXPECT_EQ(guide.problem().input().current.shape, in.current.shape);
+}
+
 TEST(GuideTest, FailedSolveFallsBackOnThePreviousPlanThenBrakes) {
   auto owned = std::make_unique<FailingSolver>(SolveStatus::kInfeasible, 2);
   FailingSolver* solver = owned.get();
