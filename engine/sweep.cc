@@ -4,7 +4,8 @@
 #include <charconv>
 #include <cmath>
 #include <filesystem>
-#include <map>
+#include <limits>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <stdexcept>
