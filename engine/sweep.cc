@@ -132,6 +132,16 @@ std::vector<TrialRow> RunSweep(const std::vector<Scene>& scenes, const SweepOpti
     }
     if (!jobs.empty() && jobs.back().scene == s) models[s] = BuildWorldModel(scenes[s]);
   }
+  // Each start once, before any trial runs: its methods are consecutive jobs
+  // and share it, and a start that cannot be placed fails the sweep at once.
+  std::vector<StartPose> poses(jobs.size());
+  for (size_t i = 0; i < jobs.size(); ++i) {
+    const Job& job = jobs[i];
+    const bool same = i > 0 && jobs[i - 1].scene == job.scene && jobs[i - 1].start == job.start;
+    poses[i] = same
+                   ? poses[i - 1]
+                   : SampleStart(scenes[job.scene], models[job.scene], options.sampling, job.start);
+  }
 
   // Workers are processes, not threads: Debian's sequential MUMPS keeps its
   // state in Fortran module variables, and two Ipopt solves in one process
@@ -148,7 +158,7 @@ std::vector<TrialRow> RunSweep(const std::vector<Scene>& scenes, const SweepOpti
     row.method = job.method;
     row.start = job.start;
     row.seed = TrialSeed(base, job.start);
-    row.pose = SampleStart(base, models[job.scene], options.sampling, job.start);
+    row.pose = poses[i];
     row.exit_distance_m = (row.pose.human.position - base.goal).norm();
     const Scene scene = TrialScene(base, row.pose, job.method, row.seed);
     const TrialSetup setup = MakeTrialSetup(scene, models[job.scene]);
