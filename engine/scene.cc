@@ -304,7 +304,7 @@ void ReadGuidance(const Reader& r, const Field& map, SceneGuidance* g) {
   r.CheckMap(map, "guidance",
              {"method", "viewpoint_distance", "viewpoint_margin", "control_weight", "lookahead",
               "beta", "c", "gamma", "steps", "horizon", "v_max", "omega_max", "a_max", "alpha_max",
-              "context_sum"});
+              "context_sum", "personal_space", "personal_space_weight"});
   if (const Field f = Reader::Get(map, "method")) {
     const std::string text = r.String(f, "guidance.method");
     if (!ParseGuidanceMethod(text, &g->method)) {
@@ -321,6 +321,8 @@ void ReadGuidance(const Reader& r, const Field& map, SceneGuidance* g) {
   };
   get("viewpoint_distance", &p.viewpoint_distance, false);
   get("control_weight", &p.control_weight, false);
+  get("personal_space", &p.personal_space, false);
+  get("personal_space_weight", &p.personal_space_weight, false);
   get("viewpoint_margin", &g->viewpoint_margin_m, false);
   get("lookahead", &g->lookahead_m, true);
   get("beta", &p.beta, false);

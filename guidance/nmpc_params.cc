@@ -40,6 +40,8 @@ void NmpcParams::Validate() const {
   if (!(gamma >= 0.0 && gamma <= 1.0)) Fail("gamma", "in [0, 1]", gamma);
   RequireNonNegative("viewpoint_distance", viewpoint_distance);
   RequireNonNegative("control_weight", control_weight);
+  RequireNonNegative("personal_space", personal_space);
+  RequireNonNegative("personal_space_weight", personal_space_weight);
   RequireFinite("bounds.v_min", bounds.v_min);
   RequirePositive("bounds.v_max", bounds.v_max);
   if (!(bounds.v_min < bounds.v_max)) Fail("bounds.v_min", "< bounds.v_max", bounds.v_min);

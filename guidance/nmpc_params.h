@@ -23,6 +23,10 @@ struct NmpcParams {
   double gamma = 0.95;              // T_k = 1 - gamma^k (Eq. 4)
   double viewpoint_distance = 2.0;  // r (Eq. 1), metres ahead of the human
   double control_weight = 0.1;      // g (Eq. 7a)
+  // Ours (StageCostInput::personal_space): the guide keeps this far from the
+  // person, a little beyond the person's 1 m stop distance; 0 turns it off.
+  double personal_space = 1.3;         // m
+  double personal_space_weight = 4.0;  // per m^4
   UnicycleBounds bounds;
 
   double step_s() const { return horizon_s / steps; }

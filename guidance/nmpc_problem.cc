@@ -192,6 +192,19 @@ int NmpcProblem::ChooseSwitchStep(const Ellipse& next, const double* z_warm) con
   return steps() + 1;
 }
 
+StageCostInput NmpcProblem::StageInput() const {
+  StageCostInput in;
+  in.viewpoint = viewpoint_;
+  in.goal = input_.goal;
+  in.beta = params_.beta;
+  in.c = params_.c;
+  in.context_sum = input_.context_sum;
+  in.human = input_.human;
+  in.personal_space = params_.personal_space;
+  in.personal_space_weight = params_.personal_space_weight;
+  return in;
+}
+
 double NmpcProblem::StepWeight(int k) const {
   return 1.0 - std::pow(params_.gamma, k);
 }
@@ -227,7 +240,7 @@ void NmpcProblem::ConstraintBounds(double* lo, double* hi) const {
 }
 
 double NmpcProblem::Objective(const double* z) const {
-  StageCostInput in{viewpoint_, input_.goal, params_.beta, params_.c, 0.0, input_.context_sum};
+  StageCostInput in = StageInput();
   double f = 0.0;
   for (int k = 0; k <= steps(); ++k) {
     const Knot zk = KnotAt(z, k);
@@ -240,7 +253,7 @@ double NmpcProblem::Objective(const double* z) const {
 }
 
 void NmpcProblem::ObjectiveGradient(const double* z, double* grad) const {
-  StageCostInput in{viewpoint_, input_.goal, params_.beta, params_.c, 0.0, input_.context_sum};
+  StageCostInput in = StageInput();
   std::fill(grad, grad + num_variables(), 0.0);
   for (int k = 0; k <= steps(); ++k) {
     const Knot zk = KnotAt(z, k);
@@ -357,7 +370,7 @@ void NmpcProblem::BuildHessianPattern() {
 void NmpcProblem::HessianValues(const double* z, double obj_factor, const double* lambda,
                                 double* values) const {
   std::fill(values, values + hess_rows_.size(), 0.0);
-  StageCostInput in{viewpoint_, input_.goal, params_.beta, params_.c, 0.0, input_.context_sum};
+  StageCostInput in = StageInput();
   for (int k = 0; k <= steps(); ++k) {
     const double g2 = obj_factor * 2.0 * params_.control_weight;
     values[hess_control_[2 * k]] += g2;

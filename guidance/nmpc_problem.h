@@ -28,6 +28,7 @@
 
 #include "guidance/ellipse.h"
 #include "guidance/nmpc_params.h"
+#include "guidance/stage_cost.h"
 #include "guidance/unicycle.h"
 
 namespace evacsim::guidance {
@@ -123,7 +124,8 @@ class NmpcProblem {
   };
   void BuildJacobianPattern();
   void BuildHessianPattern();
-  double StepWeight(int k) const;  // T_k
+  double StepWeight(int k) const;     // T_k
+  StageCostInput StageInput() const;  // t_k left at 0
 
   NmpcParams params_;
   double h_;

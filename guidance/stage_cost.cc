@@ -89,12 +89,29 @@ ScalarField2 ContextCost(const Eigen::Vector2d& p, const StageCostInput& in) {
   return Compose(ContextPartials(d, in.context_sum), d.e_h, d.e_g);
 }
 
+ScalarField2 SpaceCost(const Eigen::Vector2d& p, const StageCostInput& in) {
+  // w s^2 with s = rho^2 - |e|^2 > 0, e = p - X_h: grad = -4 w s e and
+  // hess = 8 w e e' - 4 w s I. It is C1 at the circle, which Ipopt handles:
+  // the second derivative only jumps by 8 w e e'.
+  ScalarField2 out;
+  const Eigen::Vector2d e = p - in.human;
+  const double s = in.personal_space * in.personal_space - e.squaredNorm();
+  if (s <= 0.0 || in.personal_space_weight == 0.0) return out;
+  const double w = in.personal_space_weight;
+  out.value = w * s * s;
+  out.gradient = -4.0 * w * s * e;
+  out.hessian = 8.0 * w * e * e.transpose() - 4.0 * w * s * Eigen::Matrix2d::Identity();
+  return out;
+}
+
 ScalarField2 StageCost(const Eigen::Vector2d& p, const StageCostInput& in) {
   const Distances d = MakeDistances(p, in);
   const Sigmoid s = BalanceWeight(d.d_h, in.beta, in.c);
   const Partials all =
       Sum(Sum(HumanPartials(d, s), GoalPartials(d, s, in.t_k)), ContextPartials(d, in.context_sum));
-  return Compose(all, d.e_h, d.e_g);
+  ScalarField2 out = Compose(all, d.e_h, d.e_g);
+  out += SpaceCost(p, in);
+  return out;
 }
 
 }  // namespace evacsim::guidance

@@ -5,6 +5,8 @@
 //   C_human = H d_human
 //   C_goal  = (1 - H + T_k) d_goal,  T_k = 1 - gamma^k
 //   C_context = d_human * sum(P_i)
+// and one term of ours, not the paper's:
+//   C_space   = w max(0, rho^2 - |X_a - X_h|^2)^2
 #pragma once
 
 #include <Eigen/Core>
@@ -41,12 +43,22 @@ struct StageCostInput {
   double c = 4.0;
   double t_k = 0.0;          // 1 - gamma^k
   double context_sum = 0.0;  // sum of P_i of the turning points within R
+  // The person's personal space: a disc of radius rho around X_h that the
+  // agent is kept out of by a smooth penalty of weight w (0: off). The
+  // paper's person stands still while the guide is within 1 m, and nothing in
+  // Eq. 1-6 keeps the guide out of that circle: where the viewpoint is clipped
+  // by a wall to within 1 m, or the goal is near, the guide hovers there and
+  // the pair never moves again.
+  Eigen::Vector2d human = Eigen::Vector2d::Zero();  // X_h
+  double personal_space = 0.0;                      // rho, m
+  double personal_space_weight = 0.0;               // w
 };
 
 ScalarField2 HumanCost(const Eigen::Vector2d& p, const StageCostInput& in);
 ScalarField2 GoalCost(const Eigen::Vector2d& p, const StageCostInput& in);
 ScalarField2 ContextCost(const Eigen::Vector2d& p, const StageCostInput& in);
-// The sum of the three, computed once for H.
+ScalarField2 SpaceCost(const Eigen::Vector2d& p, const StageCostInput& in);
+// The sum of the four, with H computed once.
 ScalarField2 StageCost(const Eigen::Vector2d& p, const StageCostInput& in);
 
 }  // namespace evacsim::guidance

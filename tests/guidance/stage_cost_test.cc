@@ -1,6 +1,6 @@
-// The paper's position cost (Eq. 1-6): values against the formulas and
-// derivatives against central finite differences, near and far from the
-// viewpoint.
+// The paper's position cost (Eq. 1-6) and our personal-space term: values
+// against the formulas and derivatives against central finite differences,
+// near and far from the viewpoint and inside the personal space.
 #include "guidance/stage_cost.h"
 
 #include <gtest/gtest.h>
@@ -35,6 +35,7 @@ std::vector<NamedCost> AllCosts() {
   return {{"HumanCost", HumanCost},
           {"GoalCost", GoalCost},
           {"ContextCost", ContextCost},
+          {"SpaceCost", SpaceCost},
           {"StageCost", StageCost}};
 }
 
@@ -71,6 +72,10 @@ StageCostInput RandomInput(std::mt19937& rng) {
   in.c = 2.0 + 4.0 * unit(rng);
   in.t_k = unit(rng);
   in.context_sum = 0.6 * unit(rng);
+  const double a = 2.0 * kPi * unit(rng);
+  in.human = in.viewpoint - (1.0 + unit(rng)) * Eigen::Vector2d(std::cos(a), std::sin(a));
+  in.personal_space = 1.0 + unit(rng);
+  in.personal_space_weight = 1.0 + 20.0 * unit(rng);
   return in;
 }
 
@@ -96,12 +101,19 @@ TEST(StageCostTest, ValuesMatchThePaperFormulas) {
     EXPECT_TRUE(Close(HumanCost(p, in).value, h * d_h, 1e-12));
     EXPECT_TRUE(Close(GoalCost(p, in).value, (1.0 - h + in.t_k) * d_g, 1e-12));
     EXPECT_TRUE(Close(ContextCost(p, in).value, d_h * in.context_sum, 1e-12));
+    const double s =
+        std::max(0.0, in.personal_space * in.personal_space - (p - in.human).squaredNorm());
+    EXPECT_TRUE(Close(SpaceCost(p, in).value, in.personal_space_weight * s * s, 1e-12));
     const ScalarField2 sum = StageCost(p, in);
-    EXPECT_TRUE(Close(sum.value, h * d_h + (1.0 - h + in.t_k) * d_g + d_h * in.context_sum, 1e-12));
-    // The sum is the sum of the three terms, derivatives included.
+    EXPECT_TRUE(Close(sum.value,
+                      h * d_h + (1.0 - h + in.t_k) * d_g + d_h * in.context_sum +
+                          in.personal_space_weight * s * s,
+                      1e-12));
+    // The sum is the sum of the four terms, derivatives included.
     ScalarField2 parts = HumanCost(p, in);
     parts += GoalCost(p, in);
     parts += ContextCost(p, in);
+    parts += SpaceCost(p, in);
     EXPECT_TRUE(Close(sum.value, parts.value, 1e-12));
     for (int i = 0; i < 2; ++i) {
       EXPECT_TRUE(Close(sum.gradient[i], parts.gradient[i], 1e-12));
@@ -180,6 +192,42 @@ TEST(StageCostTest, DerivativesMatchFiniteDifferencesOnTheSigmoidSlope) {
     for (const NamedCost& cost : AllCosts()) {
       CheckDerivatives(cost, p, in, "slope, trial " + std::to_string(trial));
     }
+  }
+}
+
+TEST(StageCostTest, SpaceCostPushesTheGuideOutOfThePersonalSpaceOnly) {
+  StageCostInput in;
+  in.human = {1.0, 1.0};
+  in.personal_space = 1.3;
+  in.personal_space_weight = 4.0;
+  // Outside the disc: nothing, derivatives included.
+  const ScalarField2 out = SpaceCost({1.0, 2.31}, in);
+  EXPECT_EQ(out.value, 0.0);
+  EXPECT_EQ(out.gradient.norm(), 0.0);
+  EXPECT_EQ(out.hessian.norm(), 0.0);
+  // Inside, the cost grows toward the person and its descent leads away.
+  double last = 0.0;
+  for (double r : {1.2, 0.9, 0.6, 0.3}) {
+    const ScalarField2 f = SpaceCost(in.human + Eigen::Vector2d(0.0, r), in);
+    EXPECT_GT(f.value, last) << r;
+    EXPECT_LT(f.gradient.y(), 0.0) << r;
+    EXPECT_NEAR(f.gradient.x(), 0.0, 1e-12) << r;
+    last = f.value;
+  }
+  // Weight 0 turns it off.
+  in.personal_space_weight = 0.0;
+  EXPECT_EQ(SpaceCost(in.human + Eigen::Vector2d(0.2, 0.0), in).value, 0.0);
+}
+
+TEST(StageCostTest, SpaceCostDerivativesMatchFiniteDifferencesInsideTheDisc) {
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int trial = 0; trial < 100; ++trial) {
+    const StageCostInput in = RandomInput(rng);
+    const double r = 0.05 + 0.9 * unit(rng) * in.personal_space, a = 2.0 * kPi * unit(rng);
+    const Eigen::Vector2d p = in.human + r * Eigen::Vector2d(std::cos(a), std::sin(a));
+    CheckDerivatives({"SpaceCost", SpaceCost}, p, in, "inside, trial " + std::to_string(trial));
+    CheckDerivatives({"StageCost", StageCost}, p, in, "inside, trial " + std::to_string(trial));
   }
 }
 
