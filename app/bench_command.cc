@@ -18,6 +18,7 @@
 #include "engine/scene.h"
 #include "engine/sweep.h"
 #include "engine/trial.h"
+#include "guidance/ellipse_overlap.h"
 #include "guidance/offline_map.h"
 #include "guidance/warm_start.h"
 
@@ -25,18 +26,6 @@ namespace evacsim::app {
 namespace {
 
 using guidance::Ellipse;
-
-// The point on the segment between two centres that is deepest inside both.
-Eigen::Vector2d DeepestSharedPoint(const Ellipse& a, const Ellipse& b) {
-  Eigen::Vector2d best = a.center;
-  double best_level = 1e300;
-  for (int i = 0; i <= 1000; ++i) {
-    const Eigen::Vector2d p = a.center + (b.center - a.center) * (i / 1000.0);
-    const double level = std::max(a.Level(p), b.Level(p));
-    if (level < best_level) best_level = level, best = p;
-  }
-  return best;
-}
 
 // A 3 m wide corridor with three bends (about 66 m of walking): long thin
 // ellipses along the straights and round ones in the corners, so that the
@@ -72,7 +61,7 @@ Corridor BentCorridor() {
   c.exit = {4, 33};
   c.route.ellipses = c.ellipses;
   for (size_t i = 0; i + 1 < c.ellipses.size(); ++i) {
-    c.route.waypoints.push_back(DeepestSharedPoint(c.ellipses[i], c.ellipses[i + 1]));
+    c.route.waypoints.push_back(guidance::TestOverlap(c.ellipses[i], c.ellipses[i + 1]).point);
   }
   c.route.waypoints.push_back(c.exit);
   return c;

@@ -39,14 +39,15 @@ std::string Percent(const std::optional<double>& v) {
 }
 
 void Run(const RunOptions& options) {
-  engine::Scene scene = engine::LoadScene(options.scene);
+  engine::WorldModel model;
+  engine::Scene scene = engine::LoadScene(options.scene, &model);
   if (options.seed_option->count() > 0) scene.sim.seed = options.seed;
   if (options.method_option->count() > 0 &&
       !engine::ParseGuidanceMethod(options.method, &scene.guidance.method)) {
     throw std::runtime_error("--method must be context, no-context or hand-off");
   }
   options.video_options.Validate();
-  const engine::TrialSetup setup = engine::MakeTrialSetup(scene);
+  const engine::TrialSetup setup = engine::MakeTrialSetup(scene, model);
   const fs::path out(options.out);
   engine::EnsureWritableDirectory(out);  // before the run, not after it
   if (!options.video.empty()) {
@@ -78,13 +79,15 @@ void Run(const RunOptions& options) {
   engine::WriteFileAtomically(out / "summary.json", json.dump(2) + "\n");
 
   std::printf("%s in %.1f s (geodesic %.1f m, tmt_ratio %s), attention %s, %d collisions\n",
-              result.reached ? "reached the exit" : "did not reach the exit", result.tmt_s,
-              summary.geodesic_m,
+              result.reached   ? "reached the exit"
+              : result.stalled ? "stalled (the person stood still), did not reach the exit"
+                               : "did not reach the exit",
+              result.tmt_s, summary.geodesic_m,
               summary.tmt_ratio ? std::to_string(*summary.tmt_ratio).c_str() : "n/a",
               Percent(summary.attention_rate).c_str(), result.collisions);
-  std::printf("mpc: median %.2f ms, p95 %.2f ms (%d solves, %d fallbacks, %d brakes)\n",
+  std::printf("mpc: median %.2f ms, p95 %.2f ms (%d solves, %d fallbacks, %d brakes, %d regrown)\n",
               summary.mpc_median_ms, summary.mpc_p95_ms, summary.solves, summary.fallbacks,
-              summary.brakes);
+              summary.brakes, summary.regrown);
   std::printf("wrote trajectory.csv, trajectory.png and summary.json to %s%s%s\n",
               out.string().c_str(), options.video.empty() ? "" : ", and ", options.video.c_str());
   std::printf("%s\n", json.dump().c_str());

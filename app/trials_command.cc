@@ -80,7 +80,10 @@ void Trials(const TrialsOptions& o) {
   ParseShard(o.shard, &options);
   options.Validate();
   std::vector<engine::Scene> scenes;
-  for (const std::string& file : o.scenes) scenes.push_back(engine::LoadScene(file));
+  std::vector<engine::WorldModel> models(o.scenes.size());
+  for (size_t i = 0; i < o.scenes.size(); ++i) {
+    scenes.push_back(engine::LoadScene(o.scenes[i], &models[i]));
+  }
   const fs::path out(o.out);
   engine::EnsureWritableDirectory(out);  // before the sweep, not after it
   std::string seeds;
@@ -103,10 +106,13 @@ void Trials(const TrialsOptions& o) {
                  "trials: %d/%d (%d not reached) %s start %d %s: %s in %.1f s; elapsed %s, "
                  "eta %s\n",
                  done, total, failed, row.scene.c_str(), row.start, engine::ToString(row.method),
-                 row.summary.reached ? "reached" : "not reached", row.summary.tmt_s,
-                 Clock(t).c_str(), Clock(t / done * (total - done)).c_str());
+                 row.summary.reached   ? "reached"
+                 : row.summary.stalled ? "stalled, not reached"
+                                       : "not reached",
+                 row.summary.tmt_s, Clock(t).c_str(), Clock(t / done * (total - done)).c_str());
   };
-  const std::vector<engine::TrialRow> rows = engine::RunSweep(scenes, options, progress);
+  const std::vector<engine::TrialRow> rows =
+      engine::RunSweep(scenes, options, progress, std::move(models));
   WriteSweep(out, rows);
   const double wall = elapsed();
   std::printf("%s", engine::SweepTable(rows).c_str());

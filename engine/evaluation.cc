@@ -30,6 +30,7 @@ TrialResult RunSceneTrial(const Scene& scene, const TrialSetup& setup) {
 TrialSummary Summarize(const Scene& scene, const TrialSetup& setup, const TrialResult& result) {
   TrialSummary s;
   s.reached = result.reached;
+  s.stalled = result.stalled;
   s.tmt_s = result.tmt_s;
   if (scene.guidance.method != GuidanceMethod::kHandoff) s.attention_rate = result.attention_rate;
   s.collisions = result.collisions;
@@ -50,6 +51,7 @@ TrialSummary Summarize(const Scene& scene, const TrialSetup& setup, const TrialR
   s.solves = result.guide.solves;
   s.fallbacks = result.guide.fallbacks;
   s.brakes = result.guide.brakes;
+  s.regrown = result.guide.regrown;
   return s;
 }
 
@@ -58,6 +60,7 @@ nlohmann::ordered_json ToJson(const TrialSummary& s) {
   const auto optional = [](const std::optional<double>& v) { return v ? json(*v) : json(); };
   json j;
   j["reached"] = s.reached;
+  j["stalled"] = s.stalled;
   j["tmt_s"] = s.tmt_s;
   j["attention_rate"] = optional(s.attention_rate);
   j["collisions"] = s.collisions;
@@ -69,6 +72,7 @@ nlohmann::ordered_json ToJson(const TrialSummary& s) {
   j["solves"] = s.solves;
   j["fallbacks"] = s.fallbacks;
   j["brakes"] = s.brakes;
+  j["regrown"] = s.regrown;
   return j;
 }
 

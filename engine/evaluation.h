@@ -24,6 +24,7 @@ TrialResult RunSceneTrial(const Scene& scene, const TrialSetup& setup);
 
 struct TrialSummary {
   bool reached = false;
+  bool stalled = false;  // ended early, deadlocked (TrialConfig::stall_time_s)
   double tmt_s = 0.0;
   std::optional<double> attention_rate;  // none for hand-off: no guide is watched
   int collisions = 0;
@@ -32,6 +33,7 @@ struct TrialSummary {
   double mpc_median_ms = 0.0;
   double mpc_p95_ms = 0.0;
   int steps = 0, solves = 0, fallbacks = 0, brakes = 0;
+  int regrown = 0;  // solves with the current ellipse grown to hold the UAV (GuideStats)
 };
 
 TrialSummary Summarize(const Scene& scene, const TrialSetup& setup, const TrialResult& result);

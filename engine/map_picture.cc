@@ -133,8 +133,11 @@ struct LegendEntry {
 };
 
 // The legend box in the corner where it covers the fewest drawn (non-white)
-// pixels; none if it would take more than half the picture either way.
-void DrawLegend(Raster& image, const std::vector<LegendEntry>& entries, int unit) {
+// pixels, and above all the fewest `keep_clear` pixels (the start, the exit
+// and the paths, which a reader must see); none if it would take more than
+// half the picture either way.
+void DrawLegend(Raster& image, const std::vector<LegendEntry>& entries, int unit,
+                const std::vector<Eigen::Vector2d>& keep_clear) {
   for (int scale = std::clamp(std::min(image.width(), image.height()) / 300, 1, 3); scale >= 1;
        --scale) {
     const int pad = 3 * scale;
@@ -155,12 +158,19 @@ void DrawLegend(Raster& image, const std::vector<LegendEntry>& entries, int unit
         {image.width() - margin - box_w, image.height() - margin - box_h},
         {margin, image.height() - margin - box_h},
     }};
-    long best = -1;
+    long long best = -1;
     std::pair<int, int> at = corners[0];
     for (const auto& [cx, cy] : corners) {
-      long covered = 0;
+      long long covered = 0;
       for (int y = cy; y < cy + box_h; ++y) {
         for (int x = cx; x < cx + box_w; ++x) covered += image.at(x, y) != colors::kFree;
+      }
+      // One hidden point of a path outweighs any amount of map.
+      const long long area = (long long)(box_w + 2 * margin) * (box_h + 2 * margin);
+      for (const Eigen::Vector2d& p : keep_clear) {
+        const bool inside = p.x() >= cx - margin && p.x() < cx + box_w + margin &&
+                            p.y() >= cy - margin && p.y() < cy + box_h + margin;
+        covered += inside ? area : 0;
       }
       if (best < 0 || covered < best) {
         best = covered;
@@ -283,7 +293,22 @@ Raster DrawMapPicture(const OccupancyGrid& grid, const MapPictureContent& conten
     if (!content.uav_path.empty()) entries.push_back({LegendEntry::kLine, colors::kUavPath, "UAV"});
     if (content.start) entries.push_back({LegendEntry::kDot, colors::kStart, "start"});
     if (content.goal) entries.push_back({LegendEntry::kDot, colors::kGoal, "goal"});
-    DrawLegend(image, entries, unit);
+    std::vector<Eigen::Vector2d> keep_clear;
+    for (const auto* path : {&content.route, &content.human_path, &content.uav_path}) {
+      const std::vector<Eigen::Vector2d> pixels = ToPixels(frame, *path);
+      for (size_t i = 0; i < pixels.size(); ++i) {
+        keep_clear.push_back(pixels[i]);
+        if (i == 0) continue;
+        // Route legs can be long: every few pixels along each segment.
+        const int steps = int((pixels[i] - pixels[i - 1]).norm() / 4.0);
+        for (int k = 1; k < steps; ++k) {
+          keep_clear.push_back(pixels[i - 1] + (pixels[i] - pixels[i - 1]) * (double(k) / steps));
+        }
+      }
+    }
+    if (content.start) keep_clear.push_back(frame.ToPixel(*content.start));
+    if (content.goal) keep_clear.push_back(frame.ToPixel(*content.goal));
+    DrawLegend(image, entries, unit, keep_clear);
   }
   return image;
 }

@@ -369,9 +369,12 @@ void ReadHuman(const Reader& r, const Field& map, SceneHuman* h) {
 }
 
 void ReadSim(const Reader& r, const Field& map, SceneSim* s) {
-  r.CheckMap(map, "sim", {"dt", "max_time", "seed"});
+  r.CheckMap(map, "sim", {"dt", "max_time", "stall_time", "seed"});
   if (const Field f = Reader::Get(map, "dt")) s->dt_s = r.Positive(f, "sim.dt");
   if (const Field f = Reader::Get(map, "max_time")) s->max_time_s = r.Positive(f, "sim.max_time");
+  if (const Field f = Reader::Get(map, "stall_time")) {
+    s->stall_time_s = r.NonNegative(f, "sim.stall_time");
+  }
   if (const Field f = Reader::Get(map, "seed")) s->seed = r.Unsigned(f, "sim.seed");
   if (s->max_time_s / s->dt_s > kMaxSteps) {
     r.Fail(map.line, "'sim.max_time' / 'sim.dt' must be at most " +
@@ -533,6 +536,7 @@ TrialSetup MakeTrialSetup(const Scene& scene, const WorldModel& model) {
   config.exit = scene.goal;
   config.dt_s = scene.sim.dt_s;
   config.max_time_s = scene.sim.max_time_s;
+  config.stall_time_s = scene.sim.stall_time_s;
   config.seed = scene.sim.seed;
   try {
     config.Validate();
@@ -545,8 +549,10 @@ TrialSetup MakeTrialSetup(const Scene& scene, const WorldModel& model) {
     const auto route_from = [&](const Eigen::Vector2d& start, int start_line, const char* who) {
       guidance::RouteQuery q = map->Query(start, scene.goal);
       if (q.status != guidance::RouteStatus::kOk) {
+        // An unreachable goal names the goal's line, as in an ellipse world.
         const bool goal_bad = q.status == guidance::RouteStatus::kGoalBlocked ||
-                              q.status == guidance::RouteStatus::kGoalOutsideMap;
+                              q.status == guidance::RouteStatus::kGoalOutsideMap ||
+                              q.status == guidance::RouteStatus::kUnreachable;
         throw fail(goal_bad ? scene.lines.goal : start_line, std::string(who) + ": " + q.message);
       }
       return q.route;
@@ -600,7 +606,7 @@ TrialSetup MakeTrialSetup(const Scene& scene) {
   return MakeTrialSetup(scene, BuildWorldModel(scene));
 }
 
-Scene ParseScene(const std::string& yaml, const fs::path& file) {
+Scene ParseScene(const std::string& yaml, const fs::path& file, WorldModel* model) {
   Scene scene;
   scene.file = file.string();
   const fs::path dir = file.parent_path();
@@ -619,11 +625,13 @@ Scene ParseScene(const std::string& yaml, const fs::path& file) {
   } catch (const YAML::Exception& e) {  // not expected: the reader checks before converting
     reader.Fail(e.mark.is_null() ? 0 : e.mark.line + 1, e.msg);
   }
-  MakeTrialSetup(scene);  // the world-dependent checks
+  WorldModel built = BuildWorldModel(scene);
+  MakeTrialSetup(scene, built);  // the world-dependent checks
+  if (model) *model = std::move(built);
   return scene;
 }
 
-Scene LoadScene(const fs::path& file) {
+Scene LoadScene(const fs::path& file, WorldModel* model) {
   std::error_code ec;
   if (fs::is_directory(file, ec)) throw SceneError(file.string() + ": cannot open (a directory)");
   std::ifstream in(file, std::ios::binary);
@@ -631,7 +639,7 @@ Scene LoadScene(const fs::path& file) {
   std::ostringstream text;
   text << in.rdbuf();
   if (in.bad()) throw SceneError(file.string() + ": cannot read (" + std::strerror(errno) + ")");
-  return ParseScene(text.str(), file);
+  return ParseScene(text.str(), file, model);
 }
 
 }  // namespace evacsim::engine

@@ -9,7 +9,7 @@
 //              lookahead, beta, c, gamma, steps, horizon, v_max, omega_max,
 //              a_max, alpha_max, context_sum}
 //   human:    {model: cone, fov_deg, range, speed, stop_distance, scan_rate}
-//   sim:      {dt, max_time, seed}
+//   sim:      {dt, max_time, stall_time, seed}
 //
 // Only world, goal and start are required; every parameter defaults to
 // guidance::NmpcParams, ConeHumanParams and TrialConfig. An unknown key, a
@@ -89,6 +89,7 @@ struct SceneHuman {
 struct SceneSim {
   double dt_s = TrialConfig{}.dt_s;
   double max_time_s = TrialConfig{}.max_time_s;
+  double stall_time_s = TrialConfig{}.stall_time_s;
   std::uint64_t seed = TrialConfig{}.seed;
 };
 
@@ -115,11 +116,15 @@ struct Scene {
   std::filesystem::path Resolve(const std::filesystem::path& path) const;
 };
 
+struct WorldModel;
+
 // Reads, parses and validates a scene, including MakeTrialSetup's checks.
-// Throws SceneError.
-Scene LoadScene(const std::filesystem::path& file);
+// The world built for those checks goes to *model if given, so that a caller
+// need not build the offline map (about a second) again. Throws SceneError.
+Scene LoadScene(const std::filesystem::path& file, WorldModel* model = nullptr);
 // The same from YAML text; `file` names it in messages and sets base_dir.
-Scene ParseScene(const std::string& yaml, const std::filesystem::path& file);
+Scene ParseScene(const std::string& yaml, const std::filesystem::path& file,
+                 WorldModel* model = nullptr);
 
 // The part of a trial's set-up that does not depend on the starts: built once
 // per scene and shared by every trial of a sweep (the offline map takes about

@@ -113,8 +113,11 @@ StartPose SampleStart(const Scene& scene, const WorldModel& model, const StartSa
 }
 
 std::vector<TrialRow> RunSweep(const std::vector<Scene>& scenes, const SweepOptions& options,
-                               const SweepProgress& progress) {
+                               const SweepProgress& progress, std::vector<WorldModel> models) {
   options.Validate();
+  if (!models.empty() && models.size() != scenes.size()) {
+    throw std::invalid_argument("RunSweep: one world model per scene");
+  }
   const int per_scene = options.sampling.count * int(options.methods.size());
   // The shard's trials, their scenes' worlds built once.
   struct Job {
@@ -122,7 +125,8 @@ std::vector<TrialRow> RunSweep(const std::vector<Scene>& scenes, const SweepOpti
     GuidanceMethod method;
   };
   std::vector<Job> jobs;
-  std::vector<WorldModel> models(scenes.size());
+  const bool build = models.empty();
+  if (build) models.resize(scenes.size());
   for (int s = 0; s < int(scenes.size()); ++s) {
     for (int k = 0; k < per_scene; ++k) {
       const int trial = s * per_scene + k;
@@ -130,7 +134,7 @@ std::vector<TrialRow> RunSweep(const std::vector<Scene>& scenes, const SweepOpti
       jobs.push_back(
           {trial, s, k / int(options.methods.size()), options.methods[k % options.methods.size()]});
     }
-    if (!jobs.empty() && jobs.back().scene == s) models[s] = BuildWorldModel(scenes[s]);
+    if (build && !jobs.empty() && jobs.back().scene == s) models[s] = BuildWorldModel(scenes[s]);
   }
   // Each start once, before any trial runs: its methods are consecutive jobs
   // and share it, and a start that cannot be placed fails the sweep at once.
@@ -204,7 +208,8 @@ constexpr const char* kColumns[] = {
     "trial",         "scene",      "method",         "start",      "seed",       "human_x",
     "human_y",       "human_yaw",  "uav_x",          "uav_y",      "uav_yaw",    "exit_distance_m",
     "reached",       "tmt_s",      "attention_rate", "collisions", "geodesic_m", "tmt_ratio",
-    "mpc_median_ms", "mpc_p95_ms", "steps",          "solves",     "fallbacks",  "brakes"};
+    "mpc_median_ms", "mpc_p95_ms", "steps",          "solves",     "fallbacks",  "brakes",
+    "regrown",       "stalled"};
 constexpr int kColumnCount = sizeof(kColumns) / sizeof(kColumns[0]);
 
 }  // namespace
@@ -238,7 +243,9 @@ std::string ResultsCsv(const std::vector<TrialRow>& rows) {
                                   std::to_string(s.steps),
                                   std::to_string(s.solves),
                                   std::to_string(s.fallbacks),
-                                  std::to_string(s.brakes)};
+                                  std::to_string(s.brakes),
+                                  std::to_string(s.regrown),
+                                  s.stalled ? "1" : "0"};
     for (int c = 0; c < kColumnCount; ++c) {
       if (fields[c].find_first_of(",\"\n") != std::string::npos) {
         throw std::invalid_argument("results.csv: scene name '" + r.scene +
@@ -333,6 +340,8 @@ std::vector<TrialRow> ParseResultsCsv(const std::string& text, const std::string
     s.solves = int(integer(next()));
     s.fallbacks = int(integer(next()));
     s.brakes = int(integer(next()));
+    s.regrown = int(integer(next()));
+    s.stalled = integer(next()) != 0;
     rows.push_back(std::move(r));
   }
   return rows;
@@ -362,7 +371,7 @@ std::vector<std::pair<std::pair<std::string, GuidanceMethod>, std::vector<const 
 }
 
 struct GroupStats {
-  int trials = 0, reached = 0, collisions = 0, fallbacks = 0;
+  int trials = 0, reached = 0, stalled = 0, collisions = 0, fallbacks = 0;
   std::vector<double> attention, tmt, ratio, distance;
 };
 
@@ -373,6 +382,7 @@ GroupStats Stats(const std::vector<const TrialRow*>& rows) {
     g.distance.push_back(r->exit_distance_m);
     g.collisions += r->summary.collisions;
     g.fallbacks += r->summary.fallbacks;
+    g.stalled += r->summary.stalled ? 1 : 0;
     if (r->summary.attention_rate) g.attention.push_back(*r->summary.attention_rate);
     if (!r->summary.reached) continue;
     ++g.reached;
@@ -425,6 +435,7 @@ nlohmann::ordered_json SweepSummary(const std::vector<TrialRow>& rows) {
     j["method"] = ToString(key.second);
     j["trials"] = g.trials;
     j["success_rate"] = double(g.reached) / g.trials;
+    j["stalled"] = g.stalled;
     j["attention_rate"] = MeanMedian(g.attention);
     j["tmt_s"] = MeanMedian(g.tmt);
     j["tmt_ratio"] = MeanMedian(g.ratio);

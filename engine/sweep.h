@@ -71,9 +71,12 @@ struct SweepOptions {
 using SweepProgress = std::function<void(const TrialRow& row, int done, int total)>;
 
 // Every trial of the shard, in trial order. The rows do not depend on jobs.
-// Throws SceneError when a scene's world cannot be built or a start placed.
+// `models` are the scenes' worlds (from LoadScene), one per scene; empty:
+// they are built here. Throws SceneError when a scene's world cannot be built
+// or a start placed.
 std::vector<TrialRow> RunSweep(const std::vector<Scene>& scenes, const SweepOptions& options,
-                               const SweepProgress& progress = {});
+                               const SweepProgress& progress = {},
+                               std::vector<WorldModel> models = {});
 
 // results.csv, with a header row; numbers in their shortest exact form, so
 // that ParseResultsCsv(ResultsCsv(rows)) == rows.

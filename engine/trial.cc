@@ -24,6 +24,8 @@ void TrialConfig::Validate() const {
   check("sim.dt", dt_s, dt_s > 0.0);
   check("sim.max_time", max_time_s, max_time_s > 0.0);
   check("exit_radius", exit_radius_m, exit_radius_m > 0.0);
+  check("sim.stall_time", stall_time_s, stall_time_s >= 0.0);
+  check("stall_radius", stall_radius_m, stall_radius_m > 0.0);
   if (!human_start.position.allFinite() || !std::isfinite(human_start.yaw)) {
     throw std::invalid_argument("start.human is not finite");
   }
@@ -96,6 +98,8 @@ TrialResult RunTrial(const World& world, const guidance::Route& route, const Tri
   std::vector<Eigen::Vector2d> trail;  // UAV positions that had sight of the human
   trail.reserve(max_steps);
   int visible_steps = 0;
+  Eigen::Vector2d still_at = config.human_start.position;  // where the human last settled
+  double still_since = 0.0;
 
   for (int i = 0; i < max_steps; ++i) {
     TrialStep step;
@@ -139,6 +143,14 @@ TrialResult RunTrial(const World& world, const guidance::Route& route, const Tri
     if (observer) observer(guide, step);
     if ((human.pose().position - config.exit).norm() <= config.exit_radius_m) {
       result.reached = true;
+      break;
+    }
+    const double now = (i + 1) * config.dt_s;
+    if ((human.pose().position - still_at).norm() > config.stall_radius_m) {
+      still_at = human.pose().position;
+      still_since = now;
+    } else if (config.stall_time_s > 0.0 && now - still_since >= config.stall_time_s) {
+      result.stalled = true;
       break;
     }
   }

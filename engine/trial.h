@@ -33,6 +33,13 @@ struct TrialConfig {
   double dt_s = 0.1;
   double max_time_s = 300.0;
   double exit_radius_m = 1.0;  // TMT ends when the human is this close to the exit
+  // A trial whose human has stayed within stall_radius_m of one point for
+  // stall_time_s ends there, failed and marked stalled: a pair that has
+  // stood still for minutes is deadlocked, and simulating it on to max_time
+  // only costs time (a stalled trial was most of a sweep's wall time).
+  // 0: run to max_time.
+  double stall_time_s = 120.0;
+  double stall_radius_m = 0.5;
   std::uint64_t seed = 0;
   bool warm_start = true;
 
@@ -55,7 +62,8 @@ struct TrialStep {
 
 struct TrialResult {
   bool reached = false;
-  double tmt_s = 0.0;           // time until the human is within exit_radius (or the cap)
+  bool stalled = false;         // ended early: the human stood still for stall_time_s
+  double tmt_s = 0.0;           // time until the human is within exit_radius (or the end)
   double attention_rate = 0.0;  // fraction of steps in which the human sees the UAV
   int collisions = 0;           // steps with the UAV centre outside free space
   guidance::GuideStats guide;

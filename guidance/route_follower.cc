@@ -75,24 +75,34 @@ void RouteFollower::Update(const Eigen::Vector2d& agent, NmpcInput* input) {
     return;
   }
   // Leading: the goal is lookahead_m along the route, on past a nearer
-  // waypoint into the next leg (whose segment lies in the next ellipse), if
-  // the straight way there stays inside the two ellipses. A goal at a near
-  // waypoint (often where the person already stands) balances the viewpoint
-  // pull with the UAV short of the next ellipse, within the person's stop
-  // distance; a goal whose straight way leaves the ellipses pins the UAV
-  // against the current one's boundary away from the overlap.
+  // waypoint into the next leg (whose segment lies in the next ellipse), as
+  // far as the straight way there stays inside the two ellipses. A goal at a
+  // near waypoint (often where the person already stands) balances the
+  // viewpoint pull with the UAV short of the next ellipse, within the
+  // person's stop distance; a goal whose straight way leaves the ellipses
+  // pins the UAV against the current one's boundary away from the overlap.
   input->goal = target;
   if (leg_ + 1 >= legs()) return;
   const Eigen::Vector2d step = route_.waypoints[leg_ + 1] - target;
   const double len = step.norm();
   if (len < 1e-9) return;
-  const Eigen::Vector2d carrot = target + step * (std::min(len, lookahead_m_ - dist) / len);
-  const int samples = int(std::ceil((carrot - agent).norm() / 0.1));
-  for (int i = 1; i <= samples; ++i) {
-    const Eigen::Vector2d p = agent + (carrot - agent) * (double(i) / samples);
-    if (!input->current.Contains(p) && !input->next.Contains(p)) return;
+  const double reach = std::min(len, lookahead_m_ - dist);
+  const auto inside = [&](const Eigen::Vector2d& to) {
+    const int samples = int(std::ceil((to - agent).norm() / 0.1));
+    for (int i = 1; i <= samples; ++i) {
+      const Eigen::Vector2d p = agent + (to - agent) * (double(i) / samples);
+      if (!input->current.Contains(p) && !input->next.Contains(p)) return false;
+    }
+    return true;
+  };
+  // The farthest of ten points along the next leg, up to reach.
+  for (int k = 10; k >= 1; --k) {
+    const Eigen::Vector2d carrot = target + step * (reach * k / 10.0 / len);
+    if (inside(carrot)) {
+      input->goal = carrot;
+      return;
+    }
   }
-  input->goal = carrot;
 }
 
 }  // namespace evacsim::guidance

@@ -61,4 +61,5 @@ human:
 sim:
   dt: 0.1          # s
   max_time: 300.0  # s; a run that has not reached the exit by then fails
+  stall_time: 120.0  # s; a run whose person stands within 0.5 m this long ends, failed (0: off)
   seed: 0

@@ -216,6 +216,27 @@ TEST(DrawMapPicture, LegendListsTheFourTypesInTheEmptiestCorner) {
             route_without_legend);
 }
 
+TEST(DrawMapPicture, LegendKeepsClearOfTheStartTheExitAndThePaths) {
+  // An empty map: every corner is as empty as the next, and the first choice
+  // (top right) holds the start, the top left the exit, and a path runs along
+  // the bottom right. Only the bottom left is clear.
+  const OccupancyGrid grid = SmallGrid();
+  MapPictureContent content;
+  content.start = Eigen::Vector2d(6.4, 6.6);
+  content.goal = Eigen::Vector2d(-2.6, 6.6);
+  content.human_path = {{6.8, 2.2}, {2.5, 2.2}};
+  const Raster image = DrawMapPicture(grid, content, kMaxPixels);
+  const PixelFrame frame = MapPictureFrame(grid, kMaxPixels);
+  EXPECT_EQ(PixelAt(image, frame, *content.start), colors::kStart);
+  EXPECT_EQ(PixelAt(image, frame, {4.0, 2.2}), colors::kHumanPath);
+  int bottom_left = 0;
+  for (int y = image.height() / 2; y < image.height(); ++y) {
+    for (int x = 0; x < image.width() / 2; ++x) bottom_left += image.at(x, y) == colors::kT;
+  }
+  EXPECT_GT(bottom_left, 10);
+  EXPECT_EQ(bottom_left, CountColor(image, colors::kT));
+}
+
 TEST(DrawMapPicture, RejectsBadContent) {
   const OccupancyGrid grid = SmallGrid();
   MapPictureContent content;

@@ -103,6 +103,8 @@ void ExpectSameRow(const TrialRow& a, const TrialRow& b, bool timing) {
   EXPECT_EQ(s.solves, t.solves);
   EXPECT_EQ(s.fallbacks, t.fallbacks);
   EXPECT_EQ(s.brakes, t.brakes);
+  EXPECT_EQ(s.regrown, t.regrown);
+  EXPECT_EQ(s.stalled, t.stalled);
 }
 
 void ExpectSameRows(const std::vector<TrialRow>& a, const std::vector<TrialRow>& b, bool timing) {
@@ -453,6 +455,7 @@ std::vector<TrialRow> HandMadeRows() {
   rows[0].summary.solves = 1404;
   rows[0].summary.fallbacks = 1;
   rows[0].summary.brakes = 3;
+  rows[0].summary.regrown = 5;
   rows[1] = rows[0];
   rows[1].trial = 7;
   rows[1].method = GuidanceMethod::kHandoff;
@@ -464,6 +467,7 @@ std::vector<TrialRow> HandMadeRows() {
   rows[2].scene = "maze with spaces.yaml";
   rows[2].method = GuidanceMethod::kNoContext;
   rows[2].summary.reached = false;
+  rows[2].summary.stalled = true;
   rows[2].summary.geodesic_m = std::numeric_limits<double>::infinity();
   rows[2].summary.tmt_ratio = std::nullopt;
   rows[2].summary.attention_rate = 0.0;
@@ -494,7 +498,7 @@ TEST(ResultsCsv, HasTheHeaderAndEmptyFieldsForWhatIsNotThere) {
   EXPECT_EQ(header,
             "trial,scene,method,start,seed,human_x,human_y,human_yaw,uav_x,uav_y,uav_yaw,"
             "exit_distance_m,reached,tmt_s,attention_rate,collisions,geodesic_m,tmt_ratio,"
-            "mpc_median_ms,mpc_p95_ms,steps,solves,fallbacks,brakes");
+            "mpc_median_ms,mpc_p95_ms,steps,solves,fallbacks,brakes,regrown,stalled");
   EXPECT_THAT(first, StartsWith("0,scenes/simple.yaml,context,0,9223372036854775807,0.1,"));
   EXPECT_THAT(handoff, HasSubstr(",hand-off,"));
   EXPECT_THAT(handoff, HasSubstr(",140.39999999999998,,2,61.7,"));     // no attention
@@ -535,9 +539,9 @@ TEST(ResultsCsv, MalformedInputNamesTheFileAndLine) {
               StartsWith("shard/results.csv:1: not a results.csv"));
   // Line 3 (the second row) broken in turn.
   std::string short_row = lines[1].substr(0, lines[1].rfind(','));
-  EXPECT_EQ(ParseError(with_line3(short_row)), "shard/results.csv:3: expected 24 fields, got 23");
+  EXPECT_EQ(ParseError(with_line3(short_row)), "shard/results.csv:3: expected 26 fields, got 25");
   EXPECT_EQ(ParseError(with_line3(lines[1] + ",1")),
-            "shard/results.csv:3: expected 24 fields, got 25");
+            "shard/results.csv:3: expected 26 fields, got 27");
   std::string bad_number = lines[1];
   bad_number.replace(bad_number.find(",0.1,"), 5, ",0.1x,");
   EXPECT_EQ(ParseError(with_line3(bad_number)),

@@ -46,6 +46,49 @@ TEST(Trial, GuidesThePersonAcrossTheOpenAreaToTheExit) {
   EXPECT_NEAR(std::stod(last_row), result.tmt_s, 1e-9);
 }
 
+TEST(Trial, APersonWhoNeverMovesEndsTheTrialAsStalledAfterStallTime) {
+  Scene scene = LoadScene(std::string(EVACSIM_SOURCE_DIR) + "/scenes/open_area.yaml");
+  scene.human.cone.speed_mps = 0.0;  // a deadlock by construction
+  scene.sim.max_time_s = 60.0;
+  scene.sim.stall_time_s = 8.0;
+  TrialSetup setup = MakeTrialSetup(scene);
+  TrialResult r = RunTrial(*setup.world, setup.route, setup.config, guidance::MakeIpoptSolver());
+  EXPECT_FALSE(r.reached);
+  EXPECT_TRUE(r.stalled);
+  EXPECT_NEAR(r.tmt_s, 8.0, 1e-9);
+  EXPECT_EQ(r.steps.size(), 80u);
+  // Off: the trial runs to max_time and is not called stalled.
+  setup.config.stall_time_s = 0.0;
+  setup.config.max_time_s = 12.0;
+  r = RunTrial(*setup.world, setup.route, setup.config, guidance::MakeIpoptSolver());
+  EXPECT_FALSE(r.reached);
+  EXPECT_FALSE(r.stalled);
+  EXPECT_NEAR(r.tmt_s, 12.0, 1e-9);
+}
+
+TEST(Trial, AWalkingPersonIsNeverStalledEvenWithAShortStallTime) {
+  // The person starts 1.5 m behind the UAV and walks at once: moving 0.5 m
+  // every few seconds resets the clock.
+  Scene scene = LoadScene(std::string(EVACSIM_SOURCE_DIR) + "/scenes/open_area.yaml");
+  scene.sim.stall_time_s = 5.0;
+  const TrialSetup setup = MakeTrialSetup(scene);
+  const TrialResult r =
+      RunTrial(*setup.world, setup.route, setup.config, guidance::MakeIpoptSolver());
+  EXPECT_TRUE(r.reached);
+  EXPECT_FALSE(r.stalled);
+}
+
+TEST(Trial, ANegativeStallTimeIsRejectedNamingIt) {
+  TrialConfig config;
+  config.stall_time_s = -1.0;
+  try {
+    config.Validate();
+    ADD_FAILURE() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("sim.stall_time"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace evacsim::engine
 

@@ -576,6 +576,48 @@ TEST(NmpcProblemTest, DerivativesMatchFiniteDifferencesAtTheDefaultHorizon) {
   CheckHessian(40, 17, 33);
 }
 
+// The person stands among the knots, so that the personal-space term is
+// active at some of them.
+TEST(NmpcProblemTest, DerivativesMatchFiniteDifferencesInsideThePersonalSpace) {
+  for (int steps : {6, 40}) {
+    RandomCase s(steps, steps / 2, 41 + steps);
+    const int k = (3 * steps) / 4;
+    const double* w = s.z.data() + NmpcProblem::KnotOffset(k);
+    s.input.human = Eigen::Vector2d(w[unicycle::kX] + 0.4, w[unicycle::kY] - 0.3);
+    s.problem.SetInput(s.input, steps / 2);
+    EXPECT_TRUE(MatricesClose(Gradient(s.problem, s.z), FdGradient(s.problem, s.z))) << steps;
+    const Eigen::VectorXd lambda = RandomVector(s.problem.num_constraints(), s.rng);
+    EXPECT_TRUE(MatricesClose(DenseHessian(s.problem, s.z, 1.3, lambda),
+                              FdHessian(s.problem, s.z, 1.3, lambda)))
+        << steps;
+  }
+}
+
+TEST(NmpcProblemTest, PersonalSpaceAddsWRho4AtEveryKnotOnThePerson) {
+  // Every knot on the person: knots 1..N each add w rho^4 (knot 0 is fixed).
+  NmpcParams params;
+  params.steps = 8;
+  NmpcProblem problem(params);
+  NmpcInput in;
+  in.human = {1.0, 2.0};
+  in.goal = in.human;
+  in.current = EllipseFromAxes({1.0, 2.0}, 5.0, 5.0);
+  in.next = in.current;
+  Eigen::VectorXd z = Eigen::VectorXd::Zero(problem.num_variables());
+  for (int k = 0; k <= params.steps; ++k) {
+    z[NmpcProblem::KnotOffset(k) + unicycle::kX] = 1.0;
+    z[NmpcProblem::KnotOffset(k) + unicycle::kY] = 2.0;
+  }
+  problem.SetInput(in, params.steps + 1);
+  const double with = Objective(problem, z);
+  NmpcParams off = params;
+  off.personal_space_weight = 0.0;
+  NmpcProblem plain(off);
+  plain.SetInput(in, params.steps + 1);
+  const double rho2 = params.personal_space * params.personal_space;
+  EXPECT_NEAR(with - Objective(plain, z), 8 * params.personal_space_weight * rho2 * rho2, 1e-9);
+}
+
 // --- Sparsity patterns -------------------------------------------------------------
 
 using Pattern = std::set<std::pair<int, int>>;

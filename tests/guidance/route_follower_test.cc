@@ -130,10 +130,20 @@ TEST(RouteFollowerTest, TheGoalGoesPastANearWaypointOnlyAlongAWayInsideTheEllips
   NmpcInput in;
   // 2.5 m from the waypoint; 0.5 m on up the second leg is (8.5, 0.5), but
   // the straight way there cuts the corner outside both bands: the goal
-  // stays at the waypoint, in the overlap.
+  // goes only as far up as that way stays inside, within the overlap.
   Follow(f, {6.0, 0.0}, &in);
   ASSERT_EQ(f.leg(), 0);
-  EXPECT_NEAR((in.goal - Eigen::Vector2d(8.5, 0.0)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR(in.goal.x(), 8.5, 1e-12);
+  EXPECT_GT(in.goal.y(), 0.0);
+  EXPECT_LT(in.goal.y(), 0.5 - 1e-9);  // not the full 0.5 m
+  // The follower tests the way every 0.1 m; between its samples it may
+  // graze the boundary by a little.
+  for (int i = 1; i <= 100; ++i) {
+    const Eigen::Vector2d p =
+        Eigen::Vector2d(6.0, 0.0) + (in.goal - Eigen::Vector2d(6.0, 0.0)) * (i / 100.0);
+    EXPECT_TRUE(r.ellipses[0].Contains(p, 0.02) || r.ellipses[1].Contains(p, 0.02))
+        << p.transpose();
+  }
   // From inside the overlap the way up is clear: the goal moves on.
   Follow(f, {8.5, -0.3}, &in);
   EXPECT_EQ(f.leg(), 1);
