@@ -302,15 +302,22 @@ Pose2 ReadPose(const Reader& r, const Field& f, const std::string& name) {
 
 void ReadGuidance(const Reader& r, const Field& map, SceneGuidance* g) {
   r.CheckMap(map, "guidance",
-             {"method", "viewpoint_distance", "viewpoint_margin", "control_weight", "lookahead",
-              "beta", "c", "gamma", "steps", "horizon", "v_max", "omega_max", "a_max", "alpha_max",
-              "context_sum", "personal_space", "personal_space_weight"});
+             {"method", "viewpoint", "viewpoint_distance", "viewpoint_margin", "control_weight",
+              "lookahead", "beta", "c", "gamma", "steps", "horizon", "v_max", "omega_max", "a_max",
+              "alpha_max", "context_sum", "personal_space", "personal_space_weight"});
   if (const Field f = Reader::Get(map, "method")) {
     const std::string text = r.String(f, "guidance.method");
     if (!ParseGuidanceMethod(text, &g->method)) {
       r.Fail(f.line,
              "'guidance.method' must be context, no-context or hand-off (got '" + text + "')");
     }
+  }
+  if (const Field f = Reader::Get(map, "viewpoint")) {
+    const std::string text = r.String(f, "guidance.viewpoint");
+    if (text != "ahead" && text != "heading") {
+      r.Fail(f.line, "'guidance.viewpoint' must be ahead or heading (got '" + text + "')");
+    }
+    g->viewpoint_ahead = text == "ahead";
   }
   guidance::NmpcParams& p = g->nmpc;
   const auto get = [&](const char* key, double* out, bool positive) {
@@ -528,6 +535,7 @@ TrialSetup MakeTrialSetup(const Scene& scene, const WorldModel& model) {
   config.nmpc = scene.guidance.nmpc;
   config.lookahead_m = scene.guidance.lookahead_m;
   config.viewpoint_margin_m = scene.guidance.viewpoint_margin_m;
+  config.viewpoint_ahead = scene.guidance.viewpoint_ahead;
   config.context_sum =
       scene.guidance.method == GuidanceMethod::kContext ? scene.guidance.context_sum : 0.0;
   config.human = scene.human.cone;

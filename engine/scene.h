@@ -4,8 +4,9 @@
 //   world:    {ellipses: [{center: [x, y], axes: [a, b], angle_deg: 0}, ...]}
 //   goal:     [x, y]
 //   start:    {human: [x, y, yaw], uav: [x, y, yaw]}      (yaw in radians)
-//   guidance: {method: context|no-context|hand-off, viewpoint_distance,
-//              viewpoint_margin, control_weight,
+//   guidance: {method: context|no-context|hand-off, viewpoint: ahead|heading,
+//              viewpoint_distance, viewpoint_margin, control_weight,
+//              personal_space, personal_space_weight,
 //              lookahead, beta, c, gamma, steps, horizon, v_max, omega_max,
 //              a_max, alpha_max, context_sum}
 //   human:    {model: cone, fov_deg, range, speed, stop_distance, scan_rate}
@@ -78,6 +79,7 @@ struct SceneGuidance {
   guidance::NmpcParams nmpc;
   double lookahead_m = TrialConfig{}.lookahead_m;
   double viewpoint_margin_m = TrialConfig{}.viewpoint_margin_m;
+  bool viewpoint_ahead = TrialConfig{}.viewpoint_ahead;  // viewpoint: ahead (or heading)
   double context_sum = TrialConfig{}.context_sum;
 };
 

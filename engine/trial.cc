@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -74,6 +76,40 @@ double SightReach(const World& world, const Eigen::Vector2d& from, double yaw, d
   return std::max(0.0, lo - margin_m);
 }
 
+// How far along the route ahead of the person TrialConfig::viewpoint_ahead
+// looks for its direction: about one corridor width beyond the person.
+constexpr double kAheadM = 3.0;
+
+// The yaw from `from` to the point `ahead_m` on along `path` past the path's
+// point nearest to `from`; nullopt if the path ends within 1e-6 m.
+std::optional<double> PathYawAhead(const std::vector<Eigen::Vector2d>& path,
+                                   const Eigen::Vector2d& from, double ahead_m) {
+  size_t best_seg = 0;
+  double best_t = 0.0, best_d = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i + 1 < path.size(); ++i) {
+    const Eigen::Vector2d d = path[i + 1] - path[i];
+    const double len2 = d.squaredNorm();
+    const double t = len2 > 0.0 ? std::clamp((from - path[i]).dot(d) / len2, 0.0, 1.0) : 0.0;
+    const double dist = (path[i] + t * d - from).norm();
+    if (dist < best_d) best_d = dist, best_seg = i, best_t = t;
+  }
+  double left = ahead_m;
+  Eigen::Vector2d p = path[best_seg] + best_t * (path[best_seg + 1] - path[best_seg]);
+  for (size_t i = best_seg + 1; i < path.size() && left > 0.0; ++i) {
+    const double len = (path[i] - p).norm();
+    if (len >= left) {
+      p += (path[i] - p) * (left / len);
+      left = 0.0;
+    } else {
+      p = path[i];
+      left -= len;
+    }
+  }
+  const Eigen::Vector2d d = p - from;
+  if (d.norm() < 1e-6) return std::nullopt;
+  return std::atan2(d.y(), d.x());
+}
+
 }  // namespace
 
 TrialResult RunTrial(const World& world, const guidance::Route& route, const TrialConfig& config,
@@ -98,6 +134,8 @@ TrialResult RunTrial(const World& world, const guidance::Route& route, const Tri
   std::vector<Eigen::Vector2d> trail;  // UAV positions that had sight of the human
   trail.reserve(max_steps);
   int visible_steps = 0;
+  std::vector<Eigen::Vector2d> path = {config.uav_start.head<2>()};
+  path.insert(path.end(), route.waypoints.begin(), route.waypoints.end());
   Eigen::Vector2d still_at = config.human_start.position;  // where the human last settled
   double still_since = 0.0;
 
@@ -118,7 +156,11 @@ TrialResult RunTrial(const World& world, const guidance::Route& route, const Tri
     input.human = last_seen.position;
     input.human_yaw = last_seen.yaw;
     input.human_lost = !step.uav_sees_human;
-    input.viewpoint_reach = SightReach(world, last_seen.position, last_seen.yaw,
+    if (config.viewpoint_ahead) {
+      const std::optional<double> ahead = PathYawAhead(path, last_seen.position, kAheadM);
+      if (ahead && std::cos(*ahead - last_seen.yaw) < 0.0) input.human_yaw = *ahead;
+    }
+    input.viewpoint_reach = SightReach(world, last_seen.position, input.human_yaw,
                                        config.nmpc.viewpoint_distance, config.viewpoint_margin_m);
     follower.Update(uav.head<2>(), &input);
     const guidance::GuideCommand& cmd = guide.Step(input, config.dt_s);

@@ -22,6 +22,14 @@ struct TrialConfig {
   // The viewpoint stays this far short of the first wall on the human's
   // sight ray (NmpcInput::viewpoint_reach): the UAV radius plus room to hover.
   double viewpoint_margin_m = 0.5;
+  // Ours: while the person faces back along the route (more than 90 degrees
+  // from the way ahead), the viewpoint is placed along the way ahead instead
+  // of along the person's heading (Eq. 1). The person faces the UAV, so a UAV
+  // that is behind the person (a start on the wrong side, or after it fell
+  // back at a corner) holds the person's gaze where it is: the viewpoint pull
+  // keeps it there and the person, within 1 m of it, never walks. Off: the
+  // paper's Eq. 1 throughout.
+  bool viewpoint_ahead = true;
   double context_sum = 0.0;  // sum of P_context in range, when context_at is not set
   // The sum of P_context of the turning points within R of a UAV position
   // (guidance::OfflineMap::ContextSum), evaluated every step; unset: context_sum.

@@ -34,7 +34,11 @@ guidance:
                            # hand-off: no UAV, the person follows checkpoints on the route)
   viewpoint_distance: 2.0  # r: the viewpoint is this far ahead of the person (m)
   viewpoint_margin: 0.5    # ...but stays this far short of the first wall in its sight (m)
+  viewpoint: ahead         # ahead: along the route while the person faces back along it;
+                           # heading: always along the person's heading (the paper's Eq. 1)
   control_weight: 0.1      # g: weight of |u|^2
+  personal_space: 1.3      # rho: the UAV is kept out of this disc around the person (m)...
+  personal_space_weight: 4.0  # ...by a penalty of this weight (0: off)
   lookahead: 3.0           # the sequential goal is held at most this far ahead (m)
   beta: 4.0                # sigmoid steepness
   c: 4.0                   # sigmoid offset

@@ -54,8 +54,13 @@ TEST(Scene, OpenAreaSpellsOutTheDefaults) {
   EXPECT_EQ(s.bounds.omega_max, p.bounds.omega_max);
   EXPECT_EQ(s.bounds.a_max, p.bounds.a_max);
   EXPECT_EQ(s.bounds.alpha_max, p.bounds.alpha_max);
+  EXPECT_EQ(s.personal_space, p.personal_space);
+  EXPECT_EQ(s.personal_space_weight, p.personal_space_weight);
   const TrialConfig t;
   EXPECT_EQ(scene.guidance.lookahead_m, t.lookahead_m);
+  EXPECT_EQ(scene.guidance.viewpoint_margin_m, t.viewpoint_margin_m);
+  EXPECT_EQ(scene.guidance.viewpoint_ahead, t.viewpoint_ahead);
+  EXPECT_EQ(scene.sim.stall_time_s, t.stall_time_s);
   EXPECT_EQ(scene.guidance.context_sum, t.context_sum);
   EXPECT_EQ(scene.sim.dt_s, t.dt_s);
   EXPECT_EQ(scene.sim.max_time_s, t.max_time_s);
@@ -122,10 +127,11 @@ TEST(Scene, ReadsEveryParameter) {
       "start: {human: [-1, 0, 0.5], uav: [0, 0, -0.5]}\n"
       "guidance: {method: no-context, viewpoint_distance: 1.5, control_weight: 0.2,\n"
       "  lookahead: 4, beta: 3, c: 2, gamma: 0.9, steps: 20, horizon: 4, v_max: 1.8,\n"
-      "  omega_max: 1.2, a_max: 1.1, alpha_max: 2.5, context_sum: 0.15}\n"
+      "  omega_max: 1.2, a_max: 1.1, alpha_max: 2.5, context_sum: 0.15, viewpoint: heading,\n"
+      "  viewpoint_margin: 0.4, personal_space: 1.1, personal_space_weight: 2}\n"
       "human: {model: cone, fov_deg: 120, range: 6, speed: 1.2, stop_distance: 0.8,\n"
       "  scan_rate: 0.5}\n"
-      "sim: {dt: 0.05, max_time: 60, seed: 42}\n";
+      "sim: {dt: 0.05, max_time: 60, stall_time: 30, seed: 42}\n";
   const Scene s = LoadScene(dir.Write("all.yaml", yaml));
   EXPECT_EQ(s.world.ellipses[0].angle_deg, 30.0);
   EXPECT_EQ(s.world.ellipses[0].line, 3);
@@ -146,6 +152,10 @@ TEST(Scene, ReadsEveryParameter) {
   EXPECT_EQ(s.guidance.nmpc.bounds.a_max, 1.1);
   EXPECT_EQ(s.guidance.nmpc.bounds.alpha_max, 2.5);
   EXPECT_EQ(s.guidance.context_sum, 0.15);
+  EXPECT_FALSE(s.guidance.viewpoint_ahead);
+  EXPECT_EQ(s.guidance.viewpoint_margin_m, 0.4);
+  EXPECT_EQ(s.guidance.nmpc.personal_space, 1.1);
+  EXPECT_EQ(s.guidance.nmpc.personal_space_weight, 2.0);
   EXPECT_EQ(s.human.cone.fov_deg, 120.0);
   EXPECT_EQ(s.human.cone.range_m, 6.0);
   EXPECT_EQ(s.human.cone.speed_mps, 1.2);
@@ -153,6 +163,7 @@ TEST(Scene, ReadsEveryParameter) {
   EXPECT_EQ(s.human.cone.scan_rate_rps, 0.5);
   EXPECT_EQ(s.sim.dt_s, 0.05);
   EXPECT_EQ(s.sim.max_time_s, 60.0);
+  EXPECT_EQ(s.sim.stall_time_s, 30.0);
   EXPECT_EQ(s.sim.seed, 42u);
   // The ellipse is turned: its long axis runs at 30 degrees.
   const TrialSetup setup = MakeTrialSetup(s);
@@ -207,6 +218,11 @@ const BadCase kBadCases[] = {
     {"UnknownHumanModel", 9, "  model: robot", 9, "'human.model' must be cone (got 'robot')"},
     {"UnknownMethod", 11, "  method: greedy", 11,
      "'guidance.method' must be context, no-context or hand-off (got 'greedy')"},
+    {"UnknownViewpointRule", 11, "  viewpoint: sideways", 11,
+     "'guidance.viewpoint' must be ahead or heading (got 'sideways')"},
+    {"NegativePersonalSpace", 11, "  personal_space: -1", 11,
+     "'guidance.personal_space' must be >= 0 (got '-1')"},
+    {"NegativeStallTime", 13, "  stall_time: -5", 13, "'sim.stall_time' must be >= 0 (got '-5')"},
     {"FractionalSteps", 11, "  steps: 4.5", 11, "'guidance.steps' must be an integer (got '4.5')"},
     {"GammaAboveOne", 11, "  gamma: 1.5", 11, "'guidance.gamma' must be in [0, 1] (got '1.5')"},
     {"NegativeSeed", 13, "  seed: -3", 13, "'sim.seed' must be an integer >= 0 (got '-3')"},

@@ -18,9 +18,12 @@
 #include "guidance/nmpc_solver.h"
 #include "guidance/occupancy_grid.h"
 #include "guidance/offline_map.h"
+#include "tests/temp_dir.h"
 
 namespace evacsim::engine {
 namespace {
+
+using testing::TempDir;
 
 TEST(Trial, GuidesThePersonAcrossTheOpenAreaToTheExit) {
   const Scene scene = LoadScene(std::string(EVACSIM_SOURCE_DIR) + "/scenes/open_area.yaml");
@@ -76,6 +79,40 @@ TEST(Trial, AWalkingPersonIsNeverStalledEvenWithAShortStallTime) {
       RunTrial(*setup.world, setup.route, setup.config, guidance::MakeIpoptSolver());
   EXPECT_TRUE(r.reached);
   EXPECT_FALSE(r.stalled);
+}
+
+// The person faces back along the route (the UAV starts on the wrong side):
+// with viewpoint_ahead the guide's viewpoint lies along the way ahead, and
+// with Eq. 1 along the person's heading. Once the person faces the way ahead
+// the two agree.
+TEST(Trial, TheViewpointLiesAlongTheWayAheadWhileThePersonFacesBack) {
+  TempDir dir;
+  const auto first_viewpoint = [&](const std::string& yaw, bool ahead) {
+    const std::string yaml =
+        "world: {ellipses: [{center: [10, 0], axes: [13, 3.0]}]}\n"
+        "goal: [20, 0]\n"
+        "start: {human: [3, 0, " +
+        yaw +
+        "], uav: [4.5, 0, 0]}\n"
+        "sim: {max_time: 0.1}\n";
+    TrialSetup setup = MakeTrialSetup(LoadScene(dir.Write("s.yaml", yaml)));
+    setup.config.viewpoint_ahead = ahead;
+    Eigen::Vector2d viewpoint = Eigen::Vector2d::Constant(std::nan(""));
+    RunTrial(*setup.world, setup.route, setup.config, guidance::MakeIpoptSolver(),
+             [&](const guidance::Guide& guide, const TrialStep&) {
+               viewpoint = guidance::ViewpointOf(guide.problem().input(),
+                                                 setup.config.nmpc.viewpoint_distance);
+             });
+    return viewpoint;
+  };
+  // Facing west, back along the route to the exit in the east.
+  EXPECT_TRUE(first_viewpoint("3.14159", true).isApprox(Eigen::Vector2d(5.0, 0.0), 1e-6));
+  EXPECT_TRUE(first_viewpoint("3.14159", false).isApprox(Eigen::Vector2d(1.0, 0.0), 1e-4));
+  // Facing north-east, within 90 degrees of the way ahead: Eq. 1 either way.
+  const Eigen::Vector2d ne =
+      Eigen::Vector2d(3.0, 0.0) + 2.0 * Eigen::Vector2d(1.0, 1.0).normalized();
+  EXPECT_TRUE(first_viewpoint("0.785398", true).isApprox(ne, 1e-5));
+  EXPECT_TRUE(first_viewpoint("0.785398", false).isApprox(ne, 1e-5));
 }
 
 TEST(Trial, ANegativeStallTimeIsRejectedNamingIt) {
