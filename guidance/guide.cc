@@ -16,6 +16,24 @@ const char* ToString(CommandSource source) {
   return "unknown";
 }
 
+namespace {
+
+// NmpcProblem::ChooseSwitchStep, but for one case: when no knot of the
+// start reaches the next ellipse and the goal lies in it, within half the
+// horizon's flight at full speed, the last knot is held there. The warm start
+// of an agent pinned against its current ellipse's edge, with the goal and
+// the viewpoint just across in the next one, never enters the next ellipse,
+// so it would never be allowed to: it hovered there for good.
+int SwitchStep(const NmpcProblem& problem, const NmpcInput& input, const double* z_start) {
+  const int s = problem.ChooseSwitchStep(input.next, z_start);
+  if (s <= problem.steps() || !input.next.Contains(input.goal)) return s;
+  const NmpcParams& p = problem.params();
+  const double reach = 0.5 * p.bounds.v_max * p.horizon_s;
+  return (input.goal - input.initial.head<2>()).norm() <= reach ? problem.steps() : s;
+}
+
+}  // namespace
+
 Guide::Guide(const NmpcParams& params, std::unique_ptr<NmpcSolver> solver)
     : problem_(params), solver_(std::move(solver)) {
   if (!solver_) throw std::invalid_argument("Guide needs a solver");
@@ -65,7 +83,7 @@ const GuideCommand& Guide::Step(const NmpcInput& given, double since_last_s) {
     } else {
       ColdStart(problem_, input.initial, &start_);
     }
-    problem_.SetInput(input, problem_.ChooseSwitchStep(input.next, start_.z.data()));
+    problem_.SetInput(input, SwitchStep(problem_, input, start_.z.data()));
     solver_->Solve(problem_, start_, &results_[slot]);
     ++stats_.solves;
     if (!IsUsable(results_[slot].status) && start_.has_duals) {
@@ -75,7 +93,7 @@ const GuideCommand& Guide::Step(const NmpcInput& given, double since_last_s) {
       const double warm_ms = results_[slot].solve_ms;
       const int warm_iterations = results_[slot].iterations;
       ColdStart(problem_, input.initial, &start_);
-      problem_.SetInput(input, problem_.ChooseSwitchStep(input.next, start_.z.data()));
+      problem_.SetInput(input, SwitchStep(problem_, input, start_.z.data()));
       solver_->Solve(problem_, start_, &results_[slot]);
       results_[slot].solve_ms += warm_ms;
       results_[slot].iterations += warm_iterations;

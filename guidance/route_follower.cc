@@ -87,11 +87,22 @@ void RouteFollower::Update(const Eigen::Vector2d& agent, NmpcInput* input) {
   const double len = step.norm();
   if (len < 1e-9) return;
   const double reach = std::min(len, lookahead_m_ - dist);
+  // The way must go from the current ellipse into the next through their
+  // overlap, seen at one sample at least: a gap between the two narrower than
+  // the sampling would otherwise pass, and a goal beyond it pins the agent at
+  // the current ellipse's edge (the NMPC only switches ellipses in the
+  // overlap).
   const auto inside = [&](const Eigen::Vector2d& to) {
-    const int samples = int(std::ceil((to - agent).norm() / 0.1));
+    const int samples = int(std::ceil((to - agent).norm() / 0.05));
+    bool crossed = false;  // a sample in both has been seen
     for (int i = 1; i <= samples; ++i) {
       const Eigen::Vector2d p = agent + (to - agent) * (double(i) / samples);
-      if (!input->current.Contains(p) && !input->next.Contains(p)) return false;
+      const bool in_current = input->current.Contains(p), in_next = input->next.Contains(p);
+      if (in_current && in_next) {
+        crossed = true;
+      } else if (in_next ? !crossed : !in_current || crossed) {
+        return false;  // outside both, in the next before the overlap, or back
+      }
     }
     return true;
   };

@@ -308,8 +308,14 @@ TEST(GuideTest, LeadsTheHumanTheWholeWayAlongALongCorridor) {
     } else {
       ColdStart(p, uav, &expected_start);
     }
-    EXPECT_EQ(p.switch_step(), p.ChooseSwitchStep(input.next, expected_start.z.data()))
-        << "step " << steps;
+    // ...and, when no knot of that start reaches the next ellipse but the
+    // goal is in it within 5 m (half the horizon at 2 m/s), the last knot.
+    int expected_switch = p.ChooseSwitchStep(input.next, expected_start.z.data());
+    if (expected_switch > p.steps() && input.next.Contains(input.goal) &&
+        (input.goal - uav.head<2>()).norm() <= 5.0) {
+      expected_switch = p.steps();
+    }
+    EXPECT_EQ(p.switch_step(), expected_switch) << "step " << steps;
     if (p.switch_step() > 1 && p.switch_step() <= p.steps()) ++switches;
     // Every knot of the flown plan is in its active ellipse.
     const Eigen::VectorXd& z = guide.plan()->iterate.z;
