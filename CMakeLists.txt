@@ -29,6 +29,7 @@ set(EVACSIM_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
 
 # guidance: the planner. Eigen and Ipopt only.
 add_library(evacsim_guidance STATIC
+  guidance/banded_ldlt.cc
   guidance/distance_transform.cc
   guidance/ellipse.cc
   guidance/ellipse_overlap.cc
