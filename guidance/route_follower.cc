@@ -100,9 +100,11 @@ void RouteFollower::Update(const Eigen::Vector2d& agent, NmpcInput* input) {
       const bool in_current = input->current.Contains(p), in_next = input->next.Contains(p);
       if (in_current && in_next) {
         crossed = true;
-      } else if (in_next ? !crossed : !in_current || crossed) {
-        return false;  // outside both, in the next before the overlap, or back
+        continue;
       }
+      // In the current ellipse only before the overlap, in the next only after.
+      const bool on_the_way = in_next ? crossed : in_current && !crossed;
+      if (!on_the_way) return false;
     }
     return true;
   };

@@ -29,15 +29,19 @@ class RouteFollower {
 
   // Moves on to the next leg once the agent is inside the next ellipse, then
   // fills input->current, next and goal. The goal is lookahead_m ahead along
-  // the route (toward the leg's waypoint, then on along the later legs). The pair of ellipses
-  // offered must hold the viewpoint where it can: the leg does not move on while the viewpoint is
-  // only in the current ellipse, and steps back (with the agent inside the previous ellipse) when
-  // the viewpoint is only there. Without this, a person lagging at an inner corner and facing back
-  // along the route leaves the agent pinned at the far ellipse's edge, within the person's stop
-  // distance, with no way to reach the viewpoint. While input->human_lost, the agent retracts to
-  // input->rejoin_point, behind it on the route: the goal is that point once it is in the current
-  // ellipse, and until then the waypoint shared with the previous ellipse, which is offered as the
-  // next one; the leg steps back once the agent is inside the previous ellipse.
+  // the route: toward the leg's waypoint, and on past a nearer one into the
+  // next leg as far as the straight way there passes through the overlap of
+  // the two ellipses. The pair of ellipses offered must hold the viewpoint
+  // where it can: the leg does not move on while the viewpoint is only in the
+  // current ellipse, and steps back (with the agent inside the previous
+  // ellipse) when the viewpoint is only there. Without this, a person lagging
+  // at an inner corner and facing back along the route leaves the agent
+  // pinned at the far ellipse's edge, within the person's stop distance, with
+  // no way to reach the viewpoint. While input->human_lost, the agent retracts
+  // to input->rejoin_point, behind it on the route: the goal is that point
+  // once it is in the current ellipse, and until then the waypoint shared
+  // with the previous ellipse, which is offered as the next one; the leg
+  // steps back once the agent is inside the previous ellipse.
   void Update(const Eigen::Vector2d& agent, NmpcInput* input);
 
   int leg() const { return leg_; }
