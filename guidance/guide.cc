@@ -34,8 +34,9 @@ int SwitchStep(const NmpcProblem& problem, const NmpcInput& input, const double*
 
 }  // namespace
 
-Guide::Guide(const NmpcParams& params, std::unique_ptr<NmpcSolver> solver)
-    : problem_(params), solver_(std::move(solver)) {
+Guide::Guide(const NmpcParams& params, std::unique_ptr<NmpcSolver> solver,
+             std::unique_ptr<NmpcSolver> fallback)
+    : problem_(params), solver_(std::move(solver)), fallback_(std::move(fallback)) {
   if (!solver_) throw std::invalid_argument("Guide needs a solver");
   results_[0].Resize(problem_);
   results_[1].Resize(problem_);
@@ -84,23 +85,36 @@ const GuideCommand& Guide::Step(const NmpcInput& given, double since_last_s) {
       ColdStart(problem_, input.initial, &start_);
     }
     problem_.SetInput(input, SwitchStep(problem_, input, start_.z.data()));
-    solver_->Solve(problem_, start_, &results_[slot]);
+    SolveResult& result = results_[slot];
+    solver_->Solve(problem_, start_, &result);
     ++stats_.solves;
-    if (!IsUsable(results_[slot].status) && start_.has_duals) {
+    // A solve after a failed one reports the time and iterations of both, so
+    // that the period's figures are what it cost.
+    const auto solve_again = [&](NmpcSolver& solver) {
+      const double before_ms = result.solve_ms;
+      const int before_iterations = result.iterations;
+      solver.Solve(problem_, start_, &result);
+      result.solve_ms += before_ms;
+      result.iterations += before_iterations;
+    };
+    if (!IsUsable(result.status) && fallback_) {
+      // The same problem from the same start: what the primary could not
+      // solve, not an easier problem, so that the count is of its failures.
+      solve_again(*fallback_);
+      ++stats_.solver_fallbacks;
+    }
+    if (!IsUsable(result.status) && start_.has_duals) {
       // A safety net: a warm start far from the new solution (the person
       // turned, sight was regained) can stall the solver where a cold start
-      // converges. It did not fire in the benchmark (README).
-      const double warm_ms = results_[slot].solve_ms;
-      const int warm_iterations = results_[slot].iterations;
+      // converges. It did not fire in the benchmark (README). It is left to
+      // the fallback backend when there is one: the primary failed here.
       ColdStart(problem_, input.initial, &start_);
       problem_.SetInput(input, SwitchStep(problem_, input, start_.z.data()));
-      solver_->Solve(problem_, start_, &results_[slot]);
-      results_[slot].solve_ms += warm_ms;
-      results_[slot].iterations += warm_iterations;
+      solve_again(fallback_ ? *fallback_ : *solver_);
       ++stats_.cold_retries;
     }
     last_ = slot;
-    command_.status = results_[slot].status;
+    command_.status = result.status;
   }
 
   if (IsUsable(command_.status)) {

@@ -27,7 +27,10 @@ struct GuideStats {
   int steps = 0;
   int solves = 0;        // periods solved (an invalid input is not solved)
   int cold_retries = 0;  // failed warm solves retried from a cold start
-  int fallbacks = 0;     // periods not flown on a fresh plan (kFallbackPlan + kBrake)
+  // Failed solves of the primary solver solved again by the fallback solver
+  // (not to be confused with `fallbacks`, which counts plans not flown).
+  int solver_fallbacks = 0;
+  int fallbacks = 0;  // periods not flown on a fresh plan (kFallbackPlan + kBrake)
   int brakes = 0;
   int invalid_inputs = 0;
   int regrown = 0;  // solves with the current ellipse grown to hold the agent (Step)
@@ -35,8 +38,11 @@ struct GuideStats {
 
 class Guide {
  public:
-  // Throws std::invalid_argument on bad parameters.
-  Guide(const NmpcParams& params, std::unique_ptr<NmpcSolver> solver);
+  // Throws std::invalid_argument on bad parameters. `fallback`, if given,
+  // solves again whatever `solver` fails to solve, from the same start: a
+  // second backend as a safety net for the first.
+  Guide(const NmpcParams& params, std::unique_ptr<NmpcSolver> solver,
+        std::unique_ptr<NmpcSolver> fallback = nullptr);
 
   // One control period. `since_last_s` is the time since the previous Step,
   // by which the previous plan is moved on. Never throws; does not allocate
@@ -52,7 +58,12 @@ class Guide {
 
   const NmpcProblem& problem() const { return problem_; }
   const NmpcSolver& solver() const { return *solver_; }
+  const NmpcSolver* fallback_solver() const { return fallback_.get(); }
   const SolveResult& last_solve() const { return results_[last_]; }
+  // The start of the last solve (the cold one after a cold retry), with
+  // problem().input() and problem().switch_step() the whole of what the
+  // solver was given: enough to solve it again (benchmarks).
+  const Iterate& last_start() const { return start_; }
   // The plan being flown, if any (valid until the next Step).
   const SolveResult* plan() const { return has_plan_ ? &results_[plan_] : nullptr; }
   const GuideStats& stats() const { return stats_; }
@@ -64,7 +75,8 @@ class Guide {
   NmpcProblem problem_;
   NmpcInput regrown_;
   std::unique_ptr<NmpcSolver> solver_;
-  SolveResult results_[2];  // the plan flown and the one being solved
+  std::unique_ptr<NmpcSolver> fallback_;  // may be null
+  SolveResult results_[2];                // the plan flown and the one being solved
   int plan_ = 0, last_ = 0;
   bool has_plan_ = false;
   double plan_age_s_ = 0.0;  // time since the plan's knot 0

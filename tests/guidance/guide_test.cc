@@ -1,5 +1,5 @@
 // The receding-horizon guide: fallback and braking when the solver fails,
-// invalid input, the switch-step rule in the loop, and a closed loop with a
+// the fallback solver, invalid input, the switch-step rule in the loop, and a closed loop with a
 // following human along a long corridor.
 #include "guidance/guide.h"
 
@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <set>
@@ -46,6 +47,32 @@ class FailingSolver : public NmpcSolver {
  private:
   SolveStatus failure_;
   int successes_;
+  std::unique_ptr<NmpcSolver> inner_;
+};
+
+// Delegates to Ipopt and records each call's start and result; `fail(call,
+// start)` (call counted from 0) says whether to report kInfeasible instead.
+class ScriptedSolver : public NmpcSolver {
+ public:
+  using Script = std::function<bool(int call, const Iterate& start)>;
+  explicit ScriptedSolver(Script fail) : fail_(std::move(fail)), inner_(MakeTestSolver()) {}
+  const char* name() const override { return "scripted"; }
+  void Solve(const NmpcProblem& problem, const Iterate& start, SolveResult* result) override {
+    starts.push_back(start);
+    inner_->Solve(problem, start, result);
+    if (fail_(int(iterations.size()), start)) result->status = SolveStatus::kInfeasible;
+    iterations.push_back(result->iterations);
+    solve_ms.push_back(result->solve_ms);
+    first_controls.push_back(result->first_control);
+  }
+  int calls() const { return int(iterations.size()); }
+  std::vector<Iterate> starts;
+  std::vector<int> iterations;
+  std::vector<double> solve_ms;
+  std::vector<unicycle::Control> first_controls;
+
+ private:
+  Script fail_;
   std::unique_ptr<NmpcSolver> inner_;
 };
 
@@ -172,6 +199,8 @@ TEST(GuideTest, FailedSolveFallsBackOnThePreviousPlanThenBrakes) {
   EXPECT_EQ(guide.stats().solves, step);
   EXPECT_EQ(solver->calls, guide.stats().solves + guide.stats().cold_retries);
   EXPECT_EQ(guide.stats().steps, step);
+  EXPECT_EQ(guide.stats().solver_fallbacks, 0);  // there is no fallback solver
+  EXPECT_EQ(guide.fallback_solver(), nullptr);
 
   // Without a plan every further failure brakes.
   EXPECT_EQ(guide.Step(in, dt).source, CommandSource::kBrake);
@@ -197,6 +226,128 @@ TEST(GuideTest, FailureWithoutAnyPlanBrakes) {
   EXPECT_EQ(guide.stats().fallbacks, 1);
   EXPECT_EQ(guide.stats().brakes, 1);
   EXPECT_EQ(guide.stats().solves, 1);
+}
+
+TEST(GuideTest, TheFallbackSolverSolvesOnlyWhatThePrimaryFailsFromTheSameStart) {
+  // The primary fails its third solve (the second warm one) only.
+  auto primary_owned =
+      std::make_unique<ScriptedSolver>([](int call, const Iterate&) { return call == 2; });
+  auto fallback_owned = std::make_unique<ScriptedSolver>([](int, const Iterate&) { return false; });
+  ScriptedSolver* primary = primary_owned.get();
+  ScriptedSolver* fallback = fallback_owned.get();
+  Guide guide(NmpcParams{}, std::move(primary_owned), std::move(fallback_owned));
+  EXPECT_EQ(guide.fallback_solver(), fallback);
+  NmpcInput in = LeadInput();
+  const double dt = 0.1;
+  auto fly = [&] {
+    in.initial = unicycle::Rk4Step(in.initial, guide.ControlAt(0.0), guide.ControlAt(dt), dt);
+  };
+
+  for (int step = 0; step < 2; ++step) {
+    ASSERT_EQ(guide.Step(in, dt).source, CommandSource::kPlan);
+    fly();
+  }
+  EXPECT_EQ(fallback->calls(), 0) << "called while the primary succeeded";
+  EXPECT_EQ(guide.stats().solver_fallbacks, 0);
+
+  const GuideCommand& cmd = guide.Step(in, dt);
+  ASSERT_EQ(primary->calls(), 3);
+  ASSERT_EQ(fallback->calls(), 1);
+  // From the primary's warm start, not a cold one.
+  EXPECT_TRUE(primary->starts[2].has_duals);
+  EXPECT_EQ(fallback->starts[0].z, primary->starts[2].z);
+  EXPECT_EQ(fallback->starts[0].lambda, primary->starts[2].lambda);
+  EXPECT_TRUE(fallback->starts[0].has_duals);
+  EXPECT_EQ(guide.last_start().z, fallback->starts[0].z);
+  // The fallback's plan is flown, and the period costs both solves.
+  EXPECT_EQ(cmd.status, SolveStatus::kSuccess) << ToString(cmd.status);
+  EXPECT_EQ(cmd.source, CommandSource::kPlan);
+  ASSERT_EQ(guide.plan(), &guide.last_solve());
+  EXPECT_EQ(cmd.control, fallback->first_controls[0]);
+  EXPECT_EQ(guide.last_solve().iterations, primary->iterations[2] + fallback->iterations[0]);
+  EXPECT_DOUBLE_EQ(guide.last_solve().solve_ms, primary->solve_ms[2] + fallback->solve_ms[0]);
+  EXPECT_EQ(guide.stats().solver_fallbacks, 1);
+  EXPECT_EQ(guide.stats().cold_retries, 0);
+  EXPECT_EQ(guide.stats().fallbacks, 0);
+  EXPECT_EQ(guide.stats().solves, 3);
+  fly();
+
+  // The primary is asked first again at the next period.
+  ASSERT_EQ(guide.Step(in, dt).source, CommandSource::kPlan);
+  EXPECT_EQ(primary->calls(), 4);
+  EXPECT_EQ(fallback->calls(), 1);
+  EXPECT_EQ(guide.stats().solver_fallbacks, 1);
+}
+
+TEST(GuideTest, WhenTheFallbackFailsTooItRetriesCold) {
+  // The primary fails every warm start; the fallback too, but not cold.
+  auto fail_warm = [](int, const Iterate& start) { return start.has_duals; };
+  auto primary_owned = std::make_unique<ScriptedSolver>(fail_warm);
+  auto fallback_owned = std::make_unique<ScriptedSolver>(fail_warm);
+  ScriptedSolver* primary = primary_owned.get();
+  ScriptedSolver* fallback = fallback_owned.get();
+  Guide guide(NmpcParams{}, std::move(primary_owned), std::move(fallback_owned));
+  NmpcInput in = LeadInput();
+  const double dt = 0.1;
+  ASSERT_EQ(guide.Step(in, dt).source, CommandSource::kPlan);  // a cold start
+  EXPECT_EQ(fallback->calls(), 0);
+  in.initial = unicycle::Rk4Step(in.initial, guide.ControlAt(0.0), guide.ControlAt(dt), dt);
+
+  const GuideCommand& cmd = guide.Step(in, dt);
+  // Primary warm, fallback warm, then the fallback cold: not the primary,
+  // which failed this problem.
+  ASSERT_EQ(primary->calls(), 2);
+  ASSERT_EQ(fallback->calls(), 2);
+  EXPECT_TRUE(fallback->starts[0].has_duals);
+  EXPECT_FALSE(fallback->starts[1].has_duals);
+  EXPECT_EQ(guide.last_start().z, fallback->starts[1].z);
+  EXPECT_EQ(cmd.status, SolveStatus::kSuccess) << ToString(cmd.status);
+  EXPECT_EQ(cmd.source, CommandSource::kPlan);
+  EXPECT_EQ(cmd.control, fallback->first_controls[1]);
+  EXPECT_EQ(guide.last_solve().iterations,
+            primary->iterations[1] + fallback->iterations[0] + fallback->iterations[1]);
+  EXPECT_DOUBLE_EQ(guide.last_solve().solve_ms,
+                   primary->solve_ms[1] + fallback->solve_ms[0] + fallback->solve_ms[1]);
+  EXPECT_EQ(guide.stats().solver_fallbacks, 1);
+  EXPECT_EQ(guide.stats().cold_retries, 1);
+  EXPECT_EQ(guide.stats().fallbacks, 0);
+}
+
+TEST(GuideTest, WithoutAFallbackSolverTheColdRetryUsesThePrimary) {
+  auto owned =
+      std::make_unique<ScriptedSolver>([](int, const Iterate& start) { return start.has_duals; });
+  ScriptedSolver* solver = owned.get();
+  Guide guide(NmpcParams{}, std::move(owned));
+  EXPECT_EQ(guide.fallback_solver(), nullptr);
+  NmpcInput in = LeadInput();
+  const double dt = 0.1;
+  ASSERT_EQ(guide.Step(in, dt).source, CommandSource::kPlan);
+  in.initial = unicycle::Rk4Step(in.initial, guide.ControlAt(0.0), guide.ControlAt(dt), dt);
+  const GuideCommand& cmd = guide.Step(in, dt);
+  ASSERT_EQ(solver->calls(), 3);
+  EXPECT_FALSE(solver->starts[2].has_duals);
+  EXPECT_EQ(cmd.source, CommandSource::kPlan);
+  EXPECT_EQ(guide.last_solve().iterations, solver->iterations[1] + solver->iterations[2]);
+  EXPECT_EQ(guide.stats().cold_retries, 1);
+  EXPECT_EQ(guide.stats().solver_fallbacks, 0);
+}
+
+TEST(GuideTest, BothSolversFailingFallsBackOnThePreviousPlan) {
+  auto primary_owned =
+      std::make_unique<ScriptedSolver>([](int call, const Iterate&) { return call > 0; });
+  auto fallback_owned = std::make_unique<ScriptedSolver>([](int, const Iterate&) { return true; });
+  ScriptedSolver* fallback = fallback_owned.get();
+  Guide guide(NmpcParams{}, std::move(primary_owned), std::move(fallback_owned));
+  ASSERT_EQ(guide.Step(LeadInput(), 0.1).source, CommandSource::kPlan);
+  const Eigen::MatrixXd controls = guide.plan()->controls;
+  const GuideCommand& cmd = guide.Step(LeadInput(), 0.1);
+  EXPECT_EQ(cmd.status, SolveStatus::kInfeasible);
+  EXPECT_EQ(cmd.source, CommandSource::kFallbackPlan);
+  EXPECT_EQ(guide.plan()->controls, controls);
+  EXPECT_EQ(fallback->calls(), 2);  // warm, then cold
+  EXPECT_EQ(guide.stats().solver_fallbacks, 1);
+  EXPECT_EQ(guide.stats().cold_retries, 1);
+  EXPECT_EQ(guide.stats().fallbacks, 1);
 }
 
 TEST(GuideTest, InvalidInputIsReportedNotSolvedAndDoesNotThrow) {
