@@ -29,18 +29,21 @@ set(EVACSIM_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
 
 # guidance: the planner. Eigen and Ipopt only.
 add_library(evacsim_guidance STATIC
-  guidance/banded_ldlt.cc
+  guidance/block_tridiagonal_ldlt.cc
+  guidance/bunch_kaufman.cc
   guidance/distance_transform.cc
   guidance/ellipse.cc
   guidance/ellipse_overlap.cc
   guidance/free_space_cover.cc
   guidance/guide.cc
+  guidance/interior_point_solver.cc
   guidance/ipopt_solver.cc
   guidance/nmpc_params.cc
   guidance/nmpc_problem.cc
   guidance/offline_map.cc
   guidance/route_follower.cc
   guidance/solve_result.cc
+  guidance/stage_kkt.cc
   guidance/stage_cost.cc
   guidance/turning_points.cc
   guidance/unicycle.cc

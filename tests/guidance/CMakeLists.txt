@@ -1,7 +1,6 @@
 # The guidance layer's unit tests, in one binary to keep CI link time low.
 evacsim_test_binary(guidance_tests unit
   allocation_test.cc
-  banded_ldlt_test.cc
   distance_transform_test.cc
   ellipse_overlap_test.cc
   free_space_cover_test.cc

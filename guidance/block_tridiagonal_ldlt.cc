@@ -1,0 +1,94 @@
+#include "guidance/block_tridiagonal_ldlt.h"
+
+#include <stdexcept>
+#include <string>
+
+namespace evacsim::guidance {
+
+BlockTridiagonalLdlt::BlockTridiagonalLdlt(const std::vector<int>& block_sizes)
+    : sizes_(block_sizes), offsets_(block_sizes.size() + 1, 0) {
+  if (sizes_.empty()) throw std::invalid_argument("BlockTridiagonalLdlt: no blocks");
+  for (size_t k = 0; k < sizes_.size(); ++k) {
+    if (sizes_[k] < 1 || sizes_[k] > BunchKaufman::kMaxSize) {
+      throw std::invalid_argument("BlockTridiagonalLdlt: block size " + std::to_string(sizes_[k]) +
+                                  " outside 1.." + std::to_string(BunchKaufman::kMaxSize));
+    }
+    offsets_[k + 1] = offsets_[k] + sizes_[k];
+  }
+  const int n = blocks();
+  diagonal_.resize(n);
+  lower_.resize(n);
+  gain_.resize(n);
+  schur_.resize(n);
+  for (int k = 0; k < n; ++k) {
+    diagonal_[k].setZero(sizes_[k], sizes_[k]);
+    if (k > 0) {
+      lower_[k].setZero(sizes_[k], sizes_[k - 1]);
+      gain_[k].setZero(sizes_[k], sizes_[k - 1]);
+    }
+  }
+}
+
+void BlockTridiagonalLdlt::SetZero() {
+  for (int k = 0; k < blocks(); ++k) {
+    diagonal_[k].setZero();
+    if (k > 0) lower_[k].setZero();
+  }
+}
+
+bool BlockTridiagonalLdlt::Factor(double pivot_tolerance) {
+  inertia_ = {};
+  for (int k = blocks() - 1; k >= 0; --k) {
+    work_ = diagonal_[k];
+    if (k + 1 < blocks()) {
+      // B_{k+1} touches only the last `w` rows and columns of this block.
+      const int w = int(gain_[k + 1].cols());
+      work_.bottomRightCorner(w, w).triangularView<Eigen::Lower>() -=
+          lower_[k + 1].rightCols(w).transpose() * gain_[k + 1];
+    }
+    const bool ok = schur_[k].Factor(work_, pivot_tolerance);
+    inertia_.positive += schur_[k].inertia().positive;
+    inertia_.negative += schur_[k].inertia().negative;
+    inertia_.zero += schur_[k].inertia().zero;
+    if (!ok) return false;
+    if (k > 0) {
+      // Only the columns of block k - 1 that B_k couples: in a stage layout
+      // those are few (a knot's variables and one row), which halves the work.
+      int first = 0;
+      while (first < sizes_[k - 1] - 1 && lower_[k].col(first).isZero(0.0)) ++first;
+      gain_[k] = lower_[k].rightCols(sizes_[k - 1] - first);
+      schur_[k].Solve(&gain_[k]);
+    }
+  }
+  return true;
+}
+
+void BlockTridiagonalLdlt::Solve(Eigen::Ref<Eigen::VectorXd> x) const {
+  // Backward: y_k = S_k^-1 c_k, c_{k-1} -= B_k' y_k. Forward:
+  // x_k = y_k - S_k^-1 B_k x_{k-1}.
+  for (int k = blocks() - 1; k >= 0; --k) {
+    auto c = x.segment(offsets_[k], sizes_[k]);
+    schur_[k].Solve(c.data(), 1, sizes_[k]);
+    if (k > 0) {
+      const int w = int(gain_[k].cols());
+      x.segment(offsets_[k] - w, w).noalias() -= lower_[k].rightCols(w).transpose() * c;
+    }
+  }
+  for (int k = 1; k < blocks(); ++k) {
+    const int w = int(gain_[k].cols());
+    x.segment(offsets_[k], sizes_[k]).noalias() -= gain_[k] * x.segment(offsets_[k] - w, w);
+  }
+}
+void BlockTridiagonalLdlt::Multiply(const Eigen::Ref<const Eigen::VectorXd>& x,
+                                    Eigen::Ref<Eigen::VectorXd> y) const {
+  for (int k = 0; k < blocks(); ++k) {
+    auto yk = y.segment(offsets_[k], sizes_[k]);
+    yk.noalias() = diagonal_[k].selfadjointView<Eigen::Lower>() * x.segment(offsets_[k], sizes_[k]);
+    if (k > 0) yk.noalias() += lower_[k] * x.segment(offsets_[k - 1], sizes_[k - 1]);
+    if (k + 1 < blocks()) {
+      yk.noalias() += lower_[k + 1].transpose() * x.segment(offsets_[k + 1], sizes_[k + 1]);
+    }
+  }
+}
+
+}  // namespace evacsim::guidance

@@ -1,0 +1,50 @@
+// P A P' = L D L' of a small dense symmetric indefinite matrix, with
+// Bunch-Kaufman pivoting (1x1 and 2x2 pivots), and its inertia. It factors
+// the per-stage Schur complements of the NMPC's KKT matrix: those have zero
+// diagonals (a state that only a defect constrains), so a factor without
+// pivoting breaks down on them, and a 2x2 pivot is what pairs such a state
+// with the defect row that fixes it.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+
+namespace evacsim::guidance {
+
+struct Inertia {
+  int positive = 0, negative = 0, zero = 0;
+};
+
+class BunchKaufman {
+ public:
+  static constexpr int kMaxSize = 16;
+  using Matrix =
+      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kMaxSize, kMaxSize>;
+
+  // Factors the symmetric matrix whose lower triangle `a` holds. A pivot
+  // (1x1, or the determinant of a 2x2 one) at or below pivot_tolerance times
+  // the largest entry of `a` counts as zero: the factor is then unusable and
+  // Factor returns false. Does not allocate.
+  bool Factor(const Matrix& a, double pivot_tolerance = 1e-13);
+  int size() const { return n_; }
+  const Inertia& inertia() const { return inertia_; }
+
+  // Overwrites the n x cols column-major block at b (leading dimension ld)
+  // with A^-1 b.
+  void Solve(double* b, int cols, int ld) const;
+  template <typename M>
+  void Solve(M* b) const {
+    Solve(b->data(), int(b->cols()), int(b->outerStride()));
+  }
+
+ private:
+  int n_ = 0;
+  Matrix ld_;  // the working matrix: L below the diagonal, D on it (and below it at 2x2 pivots)
+  Matrix l_;   // unit lower L alone, for the triangular solves
+  std::array<int, kMaxSize> perm_{};       // position i holds original row perm_[i]
+  std::array<std::int8_t, kMaxSize> pivot_{};  // 1: 1x1 at i; 2: 2x2 at i, i + 1; 0: its second
+  Inertia inertia_;
+};
+
+}  // namespace evacsim::guidance
