@@ -18,13 +18,12 @@ BlockTridiagonalLdlt::BlockTridiagonalLdlt(const std::vector<int>& block_sizes)
   const int n = blocks();
   diagonal_.resize(n);
   lower_.resize(n);
-  gain_.resize(n);
+  coupled_.assign(n, 0);
   schur_.resize(n);
   for (int k = 0; k < n; ++k) {
     diagonal_[k].setZero(sizes_[k], sizes_[k]);
     if (k > 0) {
       lower_[k].setZero(sizes_[k], sizes_[k - 1]);
-      gain_[k].setZero(sizes_[k], sizes_[k - 1]);
     }
   }
 }
@@ -41,10 +40,14 @@ bool BlockTridiagonalLdlt::Factor(double pivot_tolerance) {
   for (int k = blocks() - 1; k >= 0; --k) {
     work_ = diagonal_[k];
     if (k + 1 < blocks()) {
-      // B_{k+1} touches only the last `w` rows and columns of this block.
-      const int w = int(gain_[k + 1].cols());
+      // S_k -= B' S^-1 B = Y' D^-1 Y with Y = L^-1 P B (S = S_{k+1}, B =
+      // B_{k+1}), on the last w rows and columns, the ones B couples.
+      const int w = coupled_[k + 1];
+      half_ = lower_[k + 1].rightCols(w);
+      schur_[k + 1].ForwardSolve(&half_);
+      schur_[k + 1].DiagonalSolve(half_, &scaled_);
       work_.bottomRightCorner(w, w).triangularView<Eigen::Lower>() -=
-          lower_[k + 1].rightCols(w).transpose() * gain_[k + 1];
+          half_.transpose().lazyProduct(scaled_);
     }
     const bool ok = schur_[k].Factor(work_, pivot_tolerance);
     inertia_.positive += schur_[k].inertia().positive;
@@ -52,12 +55,11 @@ bool BlockTridiagonalLdlt::Factor(double pivot_tolerance) {
     inertia_.zero += schur_[k].inertia().zero;
     if (!ok) return false;
     if (k > 0) {
-      // Only the columns of block k - 1 that B_k couples: in a stage layout
-      // those are few (a knot's variables and one row), which halves the work.
+      // In a stage layout B_k couples few columns of block k - 1 (a knot's
+      // variables and one row), which halves the work.
       int first = 0;
       while (first < sizes_[k - 1] - 1 && lower_[k].col(first).isZero(0.0)) ++first;
-      gain_[k] = lower_[k].rightCols(sizes_[k - 1] - first);
-      schur_[k].Solve(&gain_[k]);
+      coupled_[k] = sizes_[k - 1] - first;
     }
   }
   return true;
@@ -66,19 +68,23 @@ bool BlockTridiagonalLdlt::Factor(double pivot_tolerance) {
 void BlockTridiagonalLdlt::Solve(Eigen::Ref<Eigen::VectorXd> x) const {
   // Backward: y_k = S_k^-1 c_k, c_{k-1} -= B_k' y_k. Forward:
   // x_k = y_k - S_k^-1 B_k x_{k-1}.
+  Eigen::Matrix<double, Eigen::Dynamic, 1, 0, BunchKaufman::kMaxSize, 1> t;
   for (int k = blocks() - 1; k >= 0; --k) {
     auto c = x.segment(offsets_[k], sizes_[k]);
-    schur_[k].Solve(c.data(), 1, sizes_[k]);
+    schur_[k].Solve(c.data());
     if (k > 0) {
-      const int w = int(gain_[k].cols());
-      x.segment(offsets_[k] - w, w).noalias() -= lower_[k].rightCols(w).transpose() * c;
+      const int w = coupled_[k];
+      x.segment(offsets_[k] - w, w).noalias() -= lower_[k].rightCols(w).transpose().lazyProduct(c);
     }
   }
   for (int k = 1; k < blocks(); ++k) {
-    const int w = int(gain_[k].cols());
-    x.segment(offsets_[k], sizes_[k]).noalias() -= gain_[k] * x.segment(offsets_[k] - w, w);
+    const int w = coupled_[k];
+    t.noalias() = lower_[k].rightCols(w).lazyProduct(x.segment(offsets_[k] - w, w));
+    schur_[k].Solve(t.data());
+    x.segment(offsets_[k], sizes_[k]) -= t;
   }
 }
+
 void BlockTridiagonalLdlt::Multiply(const Eigen::Ref<const Eigen::VectorXd>& x,
                                     Eigen::Ref<Eigen::VectorXd> y) const {
   for (int k = 0; k < blocks(); ++k) {

@@ -46,8 +46,8 @@ class BlockTridiagonalLdlt {
   std::vector<int> sizes_, offsets_;
   std::vector<Block> diagonal_, lower_;
   std::vector<BunchKaufman> schur_;  // S_k = A_kk - B_{k+1}' S_{k+1}^-1 B_{k+1}
-  std::vector<Block> gain_;          // S_k^-1 B_k, k >= 1, without B_k's leading zero columns
-  Block work_;
+  std::vector<int> coupled_;         // B_k's columns past its leading zero ones, k >= 1
+  Block work_, half_, scaled_;
   Inertia inertia_;
 };
 

@@ -1,5 +1,6 @@
 #include "guidance/bunch_kaufman.h"
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
@@ -8,76 +9,81 @@ namespace {
 
 // Bunch and Kaufman's growth bound: (1 + sqrt(17)) / 8.
 constexpr double kAlpha = 0.6403882032022076;
-
-void SwapSymmetric(BunchKaufman::Matrix& w, int p, int q) {
-  w.row(p).swap(w.row(q));
-  w.col(p).swap(w.col(q));
-}
+constexpr int kLd = BunchKaufman::kMaxSize;
 
 }  // namespace
 
 bool BunchKaufman::Factor(const Matrix& a, double pivot_tolerance) {
   n_ = int(a.rows());
   inertia_ = {};
-  // The working matrix is kept full (both triangles) so that interchanges
-  // are plain row and column swaps; n is at most kMaxSize.
-  ld_ = a.selfadjointView<Eigen::Lower>();
-  // A pivot is zero against the size of its own rows: the matrix's entries
-  // span many orders of magnitude (barrier terms of active bounds), so one
-  // scale for all would call small but sound pivots zero.
+  double* w = w_.data();
+  auto at = [w](int i, int j) -> double& { return w[i + kLd * j]; };
+  // Kept full (both triangles) so that interchanges are plain row and column
+  // swaps.
+  for (int j = 0; j < n_; ++j) {
+    for (int i = j; i < n_; ++i) at(i, j) = at(j, i) = a(i, j);
+  }
+  // A pivot is zero against the size of its own row: the entries span many
+  // orders of magnitude (barrier terms of active bounds), so one scale for
+  // the whole matrix would call small but sound pivots zero.
   std::array<double, kMaxSize> scale;
   for (int i = 0; i < n_; ++i) {
     perm_[i] = i;
-    scale[i] = pivot_tolerance * std::max(1e-300, ld_.col(i).cwiseAbs().maxCoeff());
+    double m = 0.0;
+    for (int j = 0; j < n_; ++j) m = std::max(m, std::abs(at(i, j)));
+    scale[i] = pivot_tolerance * std::max(m, 1e-300);
   }
 
   int k = 0;
   while (k < n_) {
-    const int rest = n_ - k - 1;
-    const double akk = std::abs(ld_(k, k));
+    const double akk = std::abs(at(k, k));
     int imax = k;
     double colmax = 0.0;
-    if (rest > 0) colmax = ld_.col(k).tail(rest).cwiseAbs().maxCoeff(&imax), imax += k + 1;
+    for (int i = k + 1; i < n_; ++i) {
+      if (std::abs(at(i, k)) > colmax) colmax = std::abs(at(i, k)), imax = i;
+    }
     int size = 1, swap_with = k;
     if (akk < kAlpha * colmax) {
       double rowmax = 0.0;
       for (int j = k; j < n_; ++j) {
-        if (j != imax) rowmax = std::max(rowmax, std::abs(ld_(imax, j)));
+        if (j != imax) rowmax = std::max(rowmax, std::abs(at(imax, j)));
       }
       if (akk * rowmax >= kAlpha * colmax * colmax) {
-        // 1x1 at k after all: the off-diagonal growth stays bounded.
-      } else if (std::abs(ld_(imax, imax)) >= kAlpha * rowmax) {
+        // 1x1 at k after all: the growth of L stays bounded.
+      } else if (std::abs(at(imax, imax)) >= kAlpha * rowmax) {
         swap_with = imax;
       } else {
         size = 2;
         swap_with = imax;
       }
     }
-    const int target = k + size - 1;
-    if (swap_with != target) {
-      SwapSymmetric(ld_, target, swap_with);
-      std::swap(perm_[target], perm_[swap_with]);
+    const int t = k + size - 1;
+    if (swap_with != t) {
+      for (int j = 0; j < n_; ++j) std::swap(at(t, j), at(swap_with, j));
+      for (int i = 0; i < n_; ++i) std::swap(at(i, t), at(i, swap_with));
+      std::swap(perm_[t], perm_[swap_with]);
     }
 
     if (size == 1) {
-      const double d = ld_(k, k);
+      const double d = at(k, k);
       pivot_[k] = 1;
       if (std::abs(d) <= scale[perm_[k]]) {
         ++inertia_.zero;
         return false;
       }
       ++(d > 0 ? inertia_.positive : inertia_.negative);
-      if (rest > 0) {
-        // Trailing update with the unscaled column, then scale it into L.
-        auto col = ld_.col(k).tail(rest);
-        ld_.bottomRightCorner(rest, rest).noalias() -= (col / d) * col.transpose();
-        col /= d;
+      // Trailing update with the unscaled column, then scale it into L.
+      for (int j = k + 1; j < n_; ++j) {
+        const double f = at(j, k) / d;
+        if (f == 0.0) continue;
+        for (int i = k + 1; i < n_; ++i) at(i, j) -= at(i, k) * f;
       }
+      for (int i = k + 1; i < n_; ++i) at(i, k) /= d;
       ++k;
       continue;
     }
 
-    const double d11 = ld_(k, k), d21 = ld_(k + 1, k), d22 = ld_(k + 1, k + 1);
+    const double d11 = at(k, k), d21 = at(k + 1, k), d22 = at(k + 1, k + 1);
     const double det = d11 * d22 - d21 * d21;
     pivot_[k] = 2;
     pivot_[k + 1] = 0;
@@ -92,46 +98,91 @@ bool BunchKaufman::Factor(const Matrix& a, double pivot_tolerance) {
       inertia_.positive += d11 + d22 > 0 ? 2 : 0;
       inertia_.negative += d11 + d22 > 0 ? 0 : 2;
     }
-    const int tail = n_ - k - 2;
-    if (tail > 0) {
-      // C = the two columns below the pivot; L = C D^-1; A22 -= L C'.
-      Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::ColMajor, kMaxSize, 2> c =
-          ld_.block(k + 2, k, tail, 2);
-      Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::ColMajor, kMaxSize, 2> l(tail, 2);
-      l.col(0) = (c.col(0) * d22 - c.col(1) * d21) / det;
-      l.col(1) = (c.col(1) * d11 - c.col(0) * d21) / det;
-      ld_.bottomRightCorner(tail, tail).noalias() -= l * c.transpose();
-      ld_.block(k + 2, k, tail, 2) = l;
+    // C = the two columns below the pivot; L = C D^-1; A22 -= L C'.
+    for (int j = k + 2; j < n_; ++j) {
+      const double c0 = at(j, k), c1 = at(j, k + 1);
+      const double l0 = (c0 * d22 - c1 * d21) / det, l1 = (c1 * d11 - c0 * d21) / det;
+      if (l0 == 0.0 && l1 == 0.0) continue;
+      for (int i = k + 2; i < n_; ++i) at(i, j) -= at(i, k) * l0 + at(i, k + 1) * l1;
+    }
+    for (int i = k + 2; i < n_; ++i) {
+      const double c0 = at(i, k), c1 = at(i, k + 1);
+      at(i, k) = (c0 * d22 - c1 * d21) / det;
+      at(i, k + 1) = (c1 * d11 - c0 * d21) / det;
     }
     k += 2;
-  }
-  l_ = ld_.triangularView<Eigen::StrictlyLower>();
-  for (int i = 0; i + 1 < n_; ++i) {
-    if (pivot_[i] == 2) l_(i + 1, i) = 0.0;  // D's, not L's
   }
   return true;
 }
 
-void BunchKaufman::Solve(double* b, int cols, int ld) const {
-  Eigen::Map<Eigen::MatrixXd, 0, Eigen::OuterStride<>> x(b, n_, cols, Eigen::OuterStride<>(ld));
-  Matrix y(n_, cols);
-  for (int i = 0; i < n_; ++i) y.row(i) = x.row(perm_[i]);
-  l_.triangularView<Eigen::UnitLower>().solveInPlace(y);
-  for (int k = 0; k < n_; ++k) {
+void BunchKaufman::Solve(double* x) const {
+  const double* w = w_.data();
+  auto at = [w](int i, int j) { return w[i + kLd * j]; };
+  std::array<double, kMaxSize> y;
+  for (int i = 0; i < n_; ++i) y[i] = x[perm_[i]];
+  for (int k = 0; k < n_; ++k) {  // L z = y
     if (pivot_[k] == 1) {
-      y.row(k) /= ld_(k, k);
+      for (int i = k + 1; i < n_; ++i) y[i] -= at(i, k) * y[k];
     } else if (pivot_[k] == 2) {
-      const double d11 = ld_(k, k), d21 = ld_(k + 1, k), d22 = ld_(k + 1, k + 1);
-      const double det = d11 * d22 - d21 * d21;
-      for (int c = 0; c < cols; ++c) {
-        const double y0 = y(k, c), y1 = y(k + 1, c);
-        y(k, c) = (d22 * y0 - d21 * y1) / det;
-        y(k + 1, c) = (d11 * y1 - d21 * y0) / det;
+      for (int i = k + 2; i < n_; ++i) y[i] -= at(i, k) * y[k] + at(i, k + 1) * y[k + 1];
+    }
+  }
+  for (int k = 0; k < n_; ++k) {  // D w = z
+    if (pivot_[k] == 1) {
+      y[k] /= at(k, k);
+    } else if (pivot_[k] == 2) {
+      const double d11 = at(k, k), d21 = at(k + 1, k), d22 = at(k + 1, k + 1);
+      const double det = d11 * d22 - d21 * d21, y0 = y[k], y1 = y[k + 1];
+      y[k] = (d22 * y0 - d21 * y1) / det;
+      y[k + 1] = (d11 * y1 - d21 * y0) / det;
+    }
+  }
+  for (int k = n_ - 1; k >= 0; --k) {  // L' v = w
+    if (pivot_[k] == 1) {
+      for (int i = k + 1; i < n_; ++i) y[k] -= at(i, k) * y[i];
+    } else if (pivot_[k] == 2) {
+      for (int i = k + 2; i < n_; ++i) {
+        y[k] -= at(i, k) * y[i];
+        y[k + 1] -= at(i, k + 1) * y[i];
       }
     }
   }
-  l_.triangularView<Eigen::UnitLower>().transpose().solveInPlace(y);
-  for (int i = 0; i < n_; ++i) x.row(perm_[i]) = y.row(i);
+  for (int i = 0; i < n_; ++i) x[perm_[i]] = y[i];
+}
+
+void BunchKaufman::ForwardSolve(Matrix* b) const {
+  const double* w = w_.data();
+  auto at = [w](int i, int j) { return w[i + kLd * j]; };
+  Matrix& m = *b;
+  std::array<double, kMaxSize> y;
+  for (int c = 0; c < m.cols(); ++c) {
+    double* x = m.col(c).data();
+    for (int i = 0; i < n_; ++i) y[i] = x[perm_[i]];
+    for (int k = 0; k < n_; ++k) {
+      if (pivot_[k] == 1 && y[k] != 0.0) {
+        for (int i = k + 1; i < n_; ++i) y[i] -= at(i, k) * y[k];
+      } else if (pivot_[k] == 2) {
+        for (int i = k + 2; i < n_; ++i) y[i] -= at(i, k) * y[k] + at(i, k + 1) * y[k + 1];
+      }
+    }
+    for (int i = 0; i < n_; ++i) x[i] = y[i];
+  }
+}
+
+void BunchKaufman::DiagonalSolve(const Matrix& b, Matrix* d) const {
+  const double* w = w_.data();
+  auto at = [w](int i, int j) { return w[i + kLd * j]; };
+  d->resize(b.rows(), b.cols());
+  for (int k = 0; k < n_; ++k) {
+    if (pivot_[k] == 1) {
+      d->row(k) = b.row(k) / at(k, k);
+    } else if (pivot_[k] == 2) {
+      const double d11 = at(k, k), d21 = at(k + 1, k), d22 = at(k + 1, k + 1);
+      const double det = d11 * d22 - d21 * d21;
+      d->row(k) = (d22 * b.row(k) - d21 * b.row(k + 1)) / det;
+      d->row(k + 1) = (d11 * b.row(k + 1) - d21 * b.row(k)) / det;
+    }
+  }
 }
 
 }  // namespace evacsim::guidance

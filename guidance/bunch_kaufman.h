@@ -30,18 +30,21 @@ class BunchKaufman {
   int size() const { return n_; }
   const Inertia& inertia() const { return inertia_; }
 
-  // Overwrites the n x cols column-major block at b (leading dimension ld)
-  // with A^-1 b.
-  void Solve(double* b, int cols, int ld) const;
-  template <typename M>
-  void Solve(M* b) const {
-    Solve(b->data(), int(b->cols()), int(b->outerStride()));
-  }
+  // x := A^-1 x for a vector of size n.
+  void Solve(double* x) const;
+  // The halves of A^-1 = P' L^-T D^-1 L^-1 P that a Schur complement
+  // B' A^-1 B needs, as (L^-1 P B)' D^-1 (L^-1 P B): b (n x cols) :=
+  // L^-1 P b, and d := D^-1 b.
+  void ForwardSolve(Matrix* b) const;
+  void DiagonalSolve(const Matrix& b, Matrix* d) const;
 
  private:
   int n_ = 0;
-  Matrix ld_;  // the working matrix: L below the diagonal, D on it (and below it at 2x2 pivots)
-  Matrix l_;   // unit lower L alone, for the triangular solves
+  // The working matrix, column-major with leading dimension kMaxSize: L
+  // below the diagonal, D on it (and below it at 2x2 pivots). Plain loops on
+  // a fixed array: at this size Eigen's dynamic-size kernels cost more in
+  // set-up than in arithmetic.
+  std::array<double, kMaxSize * kMaxSize> w_{};
   std::array<int, kMaxSize> perm_{};       // position i holds original row perm_[i]
   std::array<std::int8_t, kMaxSize> pivot_{};  // 1: 1x1 at i; 2: 2x2 at i, i + 1; 0: its second
   Inertia inertia_;

@@ -110,7 +110,7 @@ LocalJac DefectJacobian(const Midpoint& m, double h) {
   d.block<kNx, kNx>(0, kNz) = Eigen::Matrix<double, kNx, kNx>::Identity();
   d.block<kNx, kNz>(0, 0) -= h / 6.0 * m.j0;
   d.block<kNx, kNz>(0, kNz) -= h / 6.0 * m.j1;
-  d -= 4.0 * h / 6.0 * m.jc * m.dzc;
+  d -= 4.0 * h / 6.0 * m.jc.lazyProduct(m.dzc);  // lazy: no GEMM set-up for 5 x 7 x 14
   return d;
 }
 
@@ -119,8 +119,16 @@ LocalHess DefectHessian(const Midpoint& m, const State& lambda, double h) {
   out.block<kNz, kNz>(0, 0) = unicycle::WeightedDynamicsHessian(m.z0, lambda);
   out.block<kNz, kNz>(kNz, kNz) = unicycle::WeightedDynamicsHessian(m.z1, lambda);
   const State nu = m.jc.leftCols<kNx>().transpose() * lambda;
-  out += 4.0 * (m.dzc.transpose() * unicycle::WeightedDynamicsHessian(m.zc, lambda) * m.dzc +
-                MidpointCurvature(m, nu, h));
+  // dzc' H_c dzc, with H_c non-zero only in (theta, theta) and (theta, v)
+  // (WeightedDynamicsHessian): three outer products instead of two dense
+  // 14 x 7 x 14 products.
+  const unicycle::KnotMatrix hc = unicycle::WeightedDynamicsHessian(m.zc, lambda);
+  const auto r_theta = m.dzc.row(unicycle::kTheta);
+  const auto r_v = m.dzc.row(unicycle::kV);
+  const double h_tt = hc(unicycle::kTheta, unicycle::kTheta), h_tv = hc(unicycle::kTheta, unicycle::kV);
+  out.noalias() += 4.0 * h_tt * r_theta.transpose() * r_theta;
+  out.noalias() += 4.0 * h_tv * (r_theta.transpose() * r_v + r_v.transpose() * r_theta);
+  out += 4.0 * MidpointCurvature(m, nu, h);
   return -h / 6.0 * out;
 }
 
@@ -133,8 +141,8 @@ LocalHess MidpointEllipseHessian(const Midpoint& m, const Ellipse& e, double h) 
   const Eigen::Vector2d grad = 2.0 * e.shape * (m.zc.head<2>() - e.center);
   State nu = State::Zero();
   nu.head<2>() = grad;
-  return m.dzc.topRows<2>().transpose() * (2.0 * e.shape) * m.dzc.topRows<2>() +
-         MidpointCurvature(m, nu, h);
+  const auto r = m.dzc.topRows<2>();
+  return r.transpose().lazyProduct((2.0 * e.shape) * r) + MidpointCurvature(m, nu, h);
 }
 
 }  // namespace
