@@ -1,17 +1,23 @@
 // evacsim bench mpc: a fixed, seeded receding-horizon run along a bent
 // corridor of ellipses, timing every warm-started solve, then the same
-// problems solved cold.
+// problems solved cold, or (--compare) solved again by both backends from
+// the same starts.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <random>
+#include <set>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "app/commands.h"
+#include "app/solver_option.h"
 #include "engine/ellipse_world.h"
 #include "engine/map_generators.h"
 #include "engine/map_server.h"
@@ -67,12 +73,92 @@ Corridor BentCorridor() {
   return c;
 }
 
+// What the guide's solver was given at one step: enough to solve it again.
 struct Recorded {
   guidance::NmpcInput input;
   int switch_step;
+  guidance::Iterate start;
 };
 
-void RunMpcBench(std::uint64_t seed, const guidance::IpoptSettings& settings, bool cold) {
+// bench mpc's solver of `kind`: Ipopt with the command line's settings, or
+// the structured backend with its defaults and Ipopt's wall-clock limit.
+std::unique_ptr<guidance::NmpcSolver> MakeBenchSolver(engine::SolverKind kind,
+                                                      const guidance::IpoptSettings& ipopt) {
+  if (kind == engine::SolverKind::kIpopt) return guidance::MakeIpoptSolver(ipopt);
+  guidance::StructuredSettings settings;
+  settings.max_wall_s = ipopt.max_wall_s;
+  return guidance::MakeStructuredSolver(settings);
+}
+
+// One backend's solves of the recorded problems, in their order.
+struct Replay {
+  std::vector<double> ms;  // wall clock around Solve, the same measure for every backend
+  std::vector<guidance::SolveStatus> statuses;
+  std::vector<guidance::unicycle::Control> first_controls;
+  std::vector<double> objectives;
+  int iterations = 0;
+  int failures = 0;
+};
+
+// Solves every recorded problem again with `solver`: from its recorded start,
+// or from a cold start when `cold`.
+Replay ReplayRecorded(guidance::NmpcSolver& solver, const guidance::NmpcParams& params,
+                      const std::vector<Recorded>& recorded, bool cold) {
+  guidance::NmpcProblem problem(params);
+  guidance::Iterate start;
+  start.Resize(problem);
+  guidance::SolveResult result;
+  result.Resize(problem);
+  Replay replay;
+  for (const Recorded& r : recorded) {
+    if (cold) guidance::ColdStart(problem, r.input.initial, &start);
+    problem.SetInput(r.input, r.switch_step);
+    const auto t0 = std::chrono::steady_clock::now();
+    solver.Solve(problem, cold ? start : r.start, &result);
+    replay.ms.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    replay.statuses.push_back(result.status);
+    replay.first_controls.push_back(result.first_control);
+    replay.objectives.push_back(result.objective);
+    replay.iterations += result.iterations;
+    replay.failures += guidance::IsUsable(result.status) ? 0 : 1;
+  }
+  return replay;
+}
+
+nlohmann::json ReplayFigures(const Replay& r) {
+  std::map<std::string, int> statuses;
+  for (guidance::SolveStatus s : r.statuses) ++statuses[guidance::ToString(s)];
+  return {
+      {"median_ms", engine::Median(r.ms)},
+      {"p95_ms", engine::Percentile(r.ms, 0.95)},
+      {"p99_ms", engine::Percentile(r.ms, 0.99)},
+      {"max_ms", engine::Percentile(r.ms, 1.0)},
+      {"mean_iterations", r.ms.empty() ? 0.0 : double(r.iterations) / r.ms.size()},
+      {"failures", r.failures},
+      {"statuses", statuses},
+  };
+}
+
+struct MpcBenchOptions {
+  std::uint64_t seed = 1;
+  guidance::IpoptSettings ipopt;
+  bool cold = true;
+  std::optional<engine::SolverKind> solver;  // default: engine::kDefaultSolver
+  bool compare = false;
+};
+
+void RunMpcBench(const MpcBenchOptions& o) {
+  // --compare replays the structured backend's own closed loop.
+  if (o.compare && o.solver && *o.solver != engine::SolverKind::kStructured) {
+    throw std::invalid_argument(
+        "--compare runs the closed loop with the structured solver (got "
+        "--solver " +
+        std::string(engine::ToString(*o.solver)) + ")");
+  }
+  const engine::SolverKind kind =
+      o.compare ? engine::SolverKind::kStructured : o.solver.value_or(engine::kDefaultSolver);
+  const std::uint64_t seed = o.seed;
   const Corridor corridor = BentCorridor();
   engine::EllipseWorld world(corridor.ellipses);
   engine::TrialConfig config;
@@ -83,6 +169,7 @@ void RunMpcBench(std::uint64_t seed, const guidance::IpoptSettings& settings, bo
   config.exit = corridor.exit;
   config.max_time_s = 120.0;
   config.seed = seed;
+  config.solver = kind;
 
   std::vector<double> warm_ms;
   std::vector<Recorded> recorded;
@@ -96,35 +183,29 @@ void RunMpcBench(std::uint64_t seed, const guidance::IpoptSettings& settings, bo
     ++statuses[guidance::ToString(step.status)];
     switches += step.leg != last_leg ? 1 : 0;
     last_leg = step.leg;
-    recorded.push_back({guide.problem().input(), guide.problem().switch_step()});
+    recorded.push_back(
+        {guide.problem().input(), guide.problem().switch_step(), guide.last_start()});
   };
-  std::fprintf(stderr, "bench mpc: seed %llu, bent corridor of %zu ellipses\n",
-               static_cast<unsigned long long>(seed), corridor.ellipses.size());
+  std::fprintf(stderr, "bench mpc: seed %llu, bent corridor of %zu ellipses, solver %s\n",
+               static_cast<unsigned long long>(seed), corridor.ellipses.size(),
+               engine::ToString(kind));
+  // No fallback solver: the failures counted are the backend's own.
   const engine::TrialResult trial =
-      engine::RunTrial(world, corridor.route, config, guidance::MakeIpoptSolver(settings), observe);
+      engine::RunTrial(world, corridor.route, config, MakeBenchSolver(kind, o.ipopt), observe);
 
   // The same problems from a cold start.
   std::vector<double> cold_ms;
   int cold_failures = 0;
-  if (cold) {
-    guidance::NmpcProblem problem(config.nmpc);
-    auto solver = guidance::MakeIpoptSolver(settings);
-    guidance::Iterate start;
-    start.Resize(problem);
-    guidance::SolveResult result;
-    result.Resize(problem);
-    for (const Recorded& r : recorded) {
-      guidance::ColdStart(problem, r.input.initial, &start);
-      problem.SetInput(r.input, r.switch_step);
-      solver->Solve(problem, start, &result);
-      cold_ms.push_back(result.solve_ms);
-      cold_failures += guidance::IsUsable(result.status) ? 0 : 1;
-    }
+  if (o.cold && !o.compare) {
+    const auto solver = MakeBenchSolver(kind, o.ipopt);
+    const Replay cold = ReplayRecorded(*solver, config.nmpc, recorded, /*cold=*/true);
+    cold_ms = cold.ms;
+    cold_failures = cold.failures;
   }
 
-  const nlohmann::json out = {
+  nlohmann::json out = {
       {"bench", "mpc"},
-      {"solver", "ipopt"},
+      {"solver", engine::ToString(kind)},
       {"seed", seed},
       {"solves", warm_ms.size()},
       {"median_ms", engine::Median(warm_ms)},
@@ -145,6 +226,42 @@ void RunMpcBench(std::uint64_t seed, const guidance::IpoptSettings& settings, bo
       {"cold_p99_ms", engine::Percentile(cold_ms, 0.99)},
       {"cold_failures", cold_failures},
   };
+
+  if (o.compare) {
+    // Both backends on the closed loop's problems, each from the start the
+    // loop's solver got, so that they differ in the solver alone.
+    std::fprintf(stderr, "bench mpc: replaying %zu solves with structured, then ipopt\n",
+                 recorded.size());
+    const auto structured_solver = MakeBenchSolver(engine::SolverKind::kStructured, o.ipopt);
+    const Replay structured = ReplayRecorded(*structured_solver, config.nmpc, recorded, false);
+    const auto ipopt_solver = MakeBenchSolver(engine::SolverKind::kIpopt, o.ipopt);
+    const Replay ipopt = ReplayRecorded(*ipopt_solver, config.nmpc, recorded, false);
+    double max_control_diff = 0.0, max_objective_rel_diff = 0.0;
+    int compared = 0;  // steps at which both are usable
+    for (size_t i = 0; i < recorded.size(); ++i) {
+      if (!guidance::IsUsable(structured.statuses[i]) || !guidance::IsUsable(ipopt.statuses[i])) {
+        continue;
+      }
+      ++compared;
+      max_control_diff = std::max(
+          max_control_diff,
+          (structured.first_controls[i] - ipopt.first_controls[i]).lpNorm<Eigen::Infinity>());
+      // Relative to Ipopt's objective (which is positive in practice).
+      const double f = ipopt.objectives[i];
+      max_objective_rel_diff =
+          std::max(max_objective_rel_diff,
+                   std::abs(structured.objectives[i] - f) / std::max(std::abs(f), 1e-12));
+    }
+    const double structured_median = engine::Median(structured.ms);
+    out["structured"] = ReplayFigures(structured);
+    out["ipopt"] = ReplayFigures(ipopt);
+    out["speedup"] = structured_median > 0.0
+                         ? nlohmann::json(engine::Median(ipopt.ms) / structured_median)
+                         : nlohmann::json();
+    out["compared"] = compared;
+    out["max_control_diff"] = max_control_diff;
+    out["max_objective_rel_diff"] = max_objective_rel_diff;
+  }
   std::cout << out.dump() << std::endl;
 }
 
@@ -227,11 +344,14 @@ void RunMapBench(const std::string& depot, int repeats, int queries, std::uint64
 // A small Table I sweep: trials per minute on `jobs` workers, and the full
 // sweep (3 scenes x 3 methods x 40 starts) that rate implies.
 void RunTrialsBench(const std::vector<std::string>& files, int starts, int jobs,
-                    double min_distance) {
+                    double min_distance, const std::optional<engine::SolverKind>& solver) {
   std::vector<engine::Scene> scenes;
   std::vector<engine::WorldModel> models(files.size());
+  std::set<std::string> solvers;
   for (size_t i = 0; i < files.size(); ++i) {
     scenes.push_back(engine::LoadScene(files[i], &models[i]));  // the worlds, built once
+    if (solver) scenes.back().guidance.solver = *solver;
+    solvers.insert(engine::ToString(scenes.back().guidance.solver));
   }
   engine::SweepOptions options;
   options.sampling.count = starts;
@@ -242,10 +362,11 @@ void RunTrialsBench(const std::vector<std::string>& files, int starts, int jobs,
       engine::RunSweep(scenes, options, {}, std::move(models));
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   double simulated = 0.0;
-  int reached = 0;
+  int reached = 0, solver_fallbacks = 0;
   for (const engine::TrialRow& r : rows) {
     simulated += r.summary.tmt_s;
     reached += r.summary.reached ? 1 : 0;
+    solver_fallbacks += r.summary.solver_fallbacks;
   }
   const double per_minute = 60.0 * double(rows.size()) / wall;
   std::printf(
@@ -255,6 +376,9 @@ void RunTrialsBench(const std::vector<std::string>& files, int starts, int jobs,
   nlohmann::ordered_json j;
   j["trials"] = rows.size();
   j["reached"] = reached;
+  // The scenes' solver; "mixed" when they name different ones.
+  j["solver"] = solvers.size() == 1 ? *solvers.begin() : "mixed";
+  j["solver_fallbacks"] = solver_fallbacks;
   j["jobs"] = jobs;
   j["wall_s"] = wall;
   j["trials_per_minute"] = per_minute;
@@ -273,10 +397,15 @@ void AddBenchCommand(CLI::App& app) {
   });
   CLI::App* mpc = bench->add_subcommand(
       "mpc", "Receding-horizon NMPC solves along a bent corridor, warm and cold");
-  static std::uint64_t seed = 1;
-  static guidance::IpoptSettings settings;
-  static bool cold = true;
-  mpc->add_option("--seed", seed, "Seed of the start jitter")->capture_default_str();
+  static MpcBenchOptions options;
+  guidance::IpoptSettings& settings = options.ipopt;
+  mpc->add_option("--seed", options.seed, "Seed of the start jitter")->capture_default_str();
+  AddSolverOption(mpc, &options.solver,
+                  std::string("NMPC backend of the closed loop, ipopt or structured (default: ") +
+                      engine::ToString(engine::kDefaultSolver) + ")");
+  mpc->add_flag("--compare", options.compare,
+                "Run the loop with the structured solver, then replay its solves with both "
+                "backends from the same starts");
   mpc->add_option("--tol", settings.tol, "Ipopt tol")->capture_default_str();
   mpc->add_option("--acceptable-tol", settings.acceptable_tol, "Ipopt acceptable_tol")
       ->capture_default_str();
@@ -291,7 +420,7 @@ void AddBenchCommand(CLI::App& app) {
       ->capture_default_str();
   static std::vector<std::string> ipopt_options;
   mpc->add_option("--ipopt-option", ipopt_options, "Further Ipopt option NAME=VALUE (repeatable)");
-  mpc->add_flag("!--no-cold", cold, "Skip the cold-start replay");
+  mpc->add_flag("!--no-cold", options.cold, "Skip the cold-start replay (--compare skips it too)");
 
   CLI::App* map =
       bench->add_subcommand("map", "Offline-map build of depot and a 54 m maze, and route queries");
@@ -311,22 +440,26 @@ void AddBenchCommand(CLI::App& app) {
                                                   "scenes/forest.yaml"};
   static int trial_starts = 4, trial_jobs = 2;
   static double trial_min_distance = engine::StartSampling{}.min_exit_distance_m;
+  static std::optional<engine::SolverKind> trial_solver;
   trials->add_option("scenes", trial_scenes, "Scene files")->capture_default_str();
   trials->add_option("--starts", trial_starts, "Starts per scene")->capture_default_str();
   trials->add_option("--jobs", trial_jobs, "Worker processes")->capture_default_str();
   trials->add_option("--min-distance", trial_min_distance, "Least start distance to the exit (m)")
       ->capture_default_str();
-  trials->callback(
-      [] { RunTrialsBench(trial_scenes, trial_starts, trial_jobs, trial_min_distance); });
+  AddSolverOption(trials, &trial_solver,
+                  "NMPC backend, ipopt or structured (default: each scene's guidance.solver)");
+  trials->callback([] {
+    RunTrialsBench(trial_scenes, trial_starts, trial_jobs, trial_min_distance, trial_solver);
+  });
   mpc->callback([] {
     for (const std::string& kv : ipopt_options) {
       const size_t eq = kv.find('=');
       if (eq == std::string::npos || eq == 0) {
         throw std::invalid_argument("--ipopt-option needs NAME=VALUE (got '" + kv + "')");
       }
-      settings.options.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
+      options.ipopt.options.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
     }
-    RunMpcBench(seed, settings, cold);
+    RunMpcBench(options);
   });
 }
 

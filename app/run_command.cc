@@ -4,9 +4,11 @@
 #include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "app/commands.h"
+#include "app/solver_option.h"
 #include "engine/atomic_file.h"
 #include "engine/evaluation.h"
 #include "engine/png_writer.h"
@@ -25,6 +27,7 @@ struct RunOptions {
   std::string out = "out";
   std::uint64_t seed = 0;
   std::string method;
+  std::optional<engine::SolverKind> solver;  // default: the scene's
   std::string video;
   engine::VideoOptions video_options;
   const CLI::Option* seed_option = nullptr;
@@ -46,6 +49,7 @@ void Run(const RunOptions& options) {
       !engine::ParseGuidanceMethod(options.method, &scene.guidance.method)) {
     throw std::runtime_error("--method must be context, no-context or hand-off");
   }
+  if (options.solver) scene.guidance.solver = *options.solver;
   options.video_options.Validate();
   const engine::TrialSetup setup = engine::MakeTrialSetup(scene, model);
   const fs::path out(options.out);
@@ -56,15 +60,17 @@ void Run(const RunOptions& options) {
     }
     engine::EnsureWritableDirectory(fs::absolute(options.video).parent_path());
   }
-  std::fprintf(stderr, "evacsim run: scene %s seed %llu (method %s, out %s)\n", scene.file.c_str(),
-               static_cast<unsigned long long>(scene.sim.seed),
-               engine::ToString(scene.guidance.method), out.string().c_str());
+  std::fprintf(stderr, "evacsim run: scene %s seed %llu (method %s, solver %s, out %s)\n",
+               scene.file.c_str(), static_cast<unsigned long long>(scene.sim.seed),
+               engine::ToString(scene.guidance.method), engine::ToString(scene.guidance.solver),
+               out.string().c_str());
 
   const engine::TrialResult result = engine::RunSceneTrial(scene, setup);
   const engine::TrialSummary summary = engine::Summarize(scene, setup, result);
   nlohmann::ordered_json json;
   json["scene"] = scene.file;
   json["method"] = engine::ToString(scene.guidance.method);
+  json["solver"] = engine::ToString(scene.guidance.solver);
   json["seed"] = scene.sim.seed;
   json.update(engine::ToJson(summary));
 
@@ -85,9 +91,11 @@ void Run(const RunOptions& options) {
               result.tmt_s, summary.geodesic_m,
               summary.tmt_ratio ? std::to_string(*summary.tmt_ratio).c_str() : "n/a",
               Percent(summary.attention_rate).c_str(), result.collisions);
-  std::printf("mpc: median %.2f ms, p95 %.2f ms (%d solves, %d fallbacks, %d brakes, %d regrown)\n",
-              summary.mpc_median_ms, summary.mpc_p95_ms, summary.solves, summary.fallbacks,
-              summary.brakes, summary.regrown);
+  std::printf(
+      "mpc (%s): median %.2f ms, p95 %.2f ms (%d solves, %d fallbacks, %d brakes, %d regrown, "
+      "%d solver fallbacks)\n",
+      engine::ToString(scene.guidance.solver), summary.mpc_median_ms, summary.mpc_p95_ms,
+      summary.solves, summary.fallbacks, summary.brakes, summary.regrown, summary.solver_fallbacks);
   std::printf("wrote trajectory.csv, trajectory.png and summary.json to %s%s%s\n",
               out.string().c_str(), options.video.empty() ? "" : ", and ", options.video.c_str());
   std::printf("%s\n", json.dump().c_str());
@@ -107,6 +115,8 @@ void AddRunCommand(CLI::App& app) {
   options->method_option = run->add_option("--method", options->method,
                                            "Guidance method (default: the scene's guidance.method)")
                                ->check(CLI::IsMember({"context", "no-context", "hand-off"}));
+  AddSolverOption(run, &options->solver,
+                  "NMPC backend, ipopt or structured (default: the scene's guidance.solver)");
   run->add_option("--video", options->video, "Also write a top-down video (MP4, needs ffmpeg)");
   run->add_option("--video-speed", options->video_options.speed,
                   "Simulated seconds per second of video")

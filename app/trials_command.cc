@@ -6,12 +6,14 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "app/commands.h"
+#include "app/solver_option.h"
 #include "engine/atomic_file.h"
 #include "engine/sweep.h"
 
@@ -24,6 +26,7 @@ namespace fs = std::filesystem;
 struct TrialsOptions {
   std::vector<std::string> scenes;
   std::string methods = "context,no-context,hand-off";
+  std::optional<engine::SolverKind> solver;  // default: each scene's
   engine::StartSampling sampling;
   int jobs = 0;  // 0: one per core
   std::string shard = "0/1";
@@ -83,12 +86,14 @@ void Trials(const TrialsOptions& o) {
   std::vector<engine::WorldModel> models(o.scenes.size());
   for (size_t i = 0; i < o.scenes.size(); ++i) {
     scenes.push_back(engine::LoadScene(o.scenes[i], &models[i]));
+    if (o.solver) scenes.back().guidance.solver = *o.solver;
   }
   const fs::path out(o.out);
   engine::EnsureWritableDirectory(out);  // before the sweep, not after it
   std::string seeds;
   for (const engine::Scene& s : scenes) {
-    seeds += (seeds.empty() ? "" : ", ") + s.file + " seed " + std::to_string(s.sim.seed);
+    seeds += (seeds.empty() ? "" : ", ") + s.file + " seed " + std::to_string(s.sim.seed) +
+             " solver " + engine::ToString(s.guidance.solver);
   }
   std::fprintf(stderr, "evacsim trials: %s; methods %s, %d starts, %d jobs, shard %s, out %s\n",
                seeds.c_str(), o.methods.c_str(), options.sampling.count, options.jobs,
@@ -174,6 +179,8 @@ void AddTrialsCommand(CLI::App& app) {
       "trials", "Run the Table I sweep: every method from K seeded starts of each scene");
   cmd->add_option("scenes", o->scenes, "Scene files (YAML)")->required();
   cmd->add_option("--methods", o->methods, "Comma-separated methods")->capture_default_str();
+  AddSolverOption(cmd, &o->solver,
+                  "NMPC backend, ipopt or structured (default: each scene's guidance.solver)");
   cmd->add_option("--starts", o->sampling.count, "Start poses per scene")->capture_default_str();
   cmd->add_option("--min-distance", o->sampling.min_exit_distance_m,
                   "Least straight-line distance (m) from a start to the exit")

@@ -8,15 +8,27 @@
 
 namespace evacsim::engine {
 
-std::unique_ptr<guidance::NmpcSolver> MakeSimulationSolver() {
+namespace {
+
+std::unique_ptr<guidance::NmpcSolver> SimulationIpopt() {
   guidance::IpoptSettings settings;
   settings.max_wall_s = std::numeric_limits<double>::infinity();
   return guidance::MakeIpoptSolver(settings);
 }
 
+}  // namespace
+
+GuideSolvers MakeSimulationSolver(SolverKind kind) {
+  if (kind == SolverKind::kIpopt) return GuideSolvers(SimulationIpopt());
+  guidance::StructuredSettings settings;
+  settings.max_wall_s = std::numeric_limits<double>::infinity();
+  return GuideSolvers(guidance::MakeStructuredSolver(settings), SimulationIpopt());
+}
+
 TrialResult RunSceneTrial(const Scene& scene, const TrialSetup& setup) {
   if (scene.guidance.method != GuidanceMethod::kHandoff) {
-    return RunTrial(*setup.world, setup.route, setup.config, MakeSimulationSolver());
+    return RunTrial(*setup.world, setup.route, setup.config,
+                    MakeSimulationSolver(setup.config.solver));
   }
   HandoffConfig handoff;
   handoff.speed_mps = scene.human.cone.speed_mps;
@@ -52,6 +64,7 @@ TrialSummary Summarize(const Scene& scene, const TrialSetup& setup, const TrialR
   s.fallbacks = result.guide.fallbacks;
   s.brakes = result.guide.brakes;
   s.regrown = result.guide.regrown;
+  s.solver_fallbacks = result.guide.solver_fallbacks;
   return s;
 }
 
@@ -73,6 +86,7 @@ nlohmann::ordered_json ToJson(const TrialSummary& s) {
   j["fallbacks"] = s.fallbacks;
   j["brakes"] = s.brakes;
   j["regrown"] = s.regrown;
+  j["solver_fallbacks"] = s.solver_fallbacks;
   return j;
 }
 

@@ -13,10 +13,11 @@
 
 namespace evacsim::engine {
 
-// Ipopt without its wall-clock limit: a simulated run must not depend on the
-// machine's load (same scene and seed, same trajectory). The iteration caps
-// still bound every solve.
-std::unique_ptr<guidance::NmpcSolver> MakeSimulationSolver();
+// The guide's solvers for a simulated trial: Ipopt alone, or the structured
+// backend with Ipopt as its fallback. Neither has a wall-clock limit: a
+// simulated run must not depend on the machine's load (same scene and seed,
+// same trajectory). The iteration caps still bound every solve.
+GuideSolvers MakeSimulationSolver(SolverKind kind);
 
 // The guide (context or no-context) or the hand-off baseline, as
 // scene.guidance.method says; the hand-off noise comes from scene.sim.seed.
@@ -34,6 +35,9 @@ struct TrialSummary {
   double mpc_p95_ms = 0.0;
   int steps = 0, solves = 0, fallbacks = 0, brakes = 0;
   int regrown = 0;  // solves with the current ellipse grown to hold the UAV (GuideStats)
+  // Failed solves of the structured backend solved again by Ipopt (GuideStats);
+  // always 0 with Ipopt alone.
+  int solver_fallbacks = 0;
 };
 
 TrialSummary Summarize(const Scene& scene, const TrialSetup& setup, const TrialResult& result);

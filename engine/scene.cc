@@ -301,10 +301,11 @@ Pose2 ReadPose(const Reader& r, const Field& f, const std::string& name) {
 }
 
 void ReadGuidance(const Reader& r, const Field& map, SceneGuidance* g) {
-  r.CheckMap(map, "guidance",
-             {"method", "viewpoint", "viewpoint_distance", "viewpoint_margin", "control_weight",
-              "lookahead", "beta", "c", "gamma", "steps", "horizon", "v_max", "omega_max", "a_max",
-              "alpha_max", "context_sum", "personal_space", "personal_space_weight"});
+  r.CheckMap(
+      map, "guidance",
+      {"method", "viewpoint", "solver", "viewpoint_distance", "viewpoint_margin", "control_weight",
+       "lookahead", "beta", "c", "gamma", "steps", "horizon", "v_max", "omega_max", "a_max",
+       "alpha_max", "context_sum", "personal_space", "personal_space_weight"});
   if (const Field f = Reader::Get(map, "method")) {
     const std::string text = r.String(f, "guidance.method");
     if (!ParseGuidanceMethod(text, &g->method)) {
@@ -318,6 +319,12 @@ void ReadGuidance(const Reader& r, const Field& map, SceneGuidance* g) {
       r.Fail(f.line, "'guidance.viewpoint' must be ahead or heading (got '" + text + "')");
     }
     g->viewpoint_ahead = text == "ahead";
+  }
+  if (const Field f = Reader::Get(map, "solver")) {
+    const std::string text = r.String(f, "guidance.solver");
+    if (!ParseSolverKind(text, &g->solver)) {
+      r.Fail(f.line, "'guidance.solver' must be ipopt or structured (got '" + text + "')");
+    }
   }
   guidance::NmpcParams& p = g->nmpc;
   const auto get = [&](const char* key, double* out, bool positive) {
@@ -536,6 +543,7 @@ TrialSetup MakeTrialSetup(const Scene& scene, const WorldModel& model) {
   config.lookahead_m = scene.guidance.lookahead_m;
   config.viewpoint_margin_m = scene.guidance.viewpoint_margin_m;
   config.viewpoint_ahead = scene.guidance.viewpoint_ahead;
+  config.solver = scene.guidance.solver;
   config.context_sum =
       scene.guidance.method == GuidanceMethod::kContext ? scene.guidance.context_sum : 0.0;
   config.human = scene.human.cone;

@@ -5,7 +5,7 @@
 //   goal:     [x, y]
 //   start:    {human: [x, y, yaw], uav: [x, y, yaw]}      (yaw in radians)
 //   guidance: {method: context|no-context|hand-off, viewpoint: ahead|heading,
-//              viewpoint_distance, viewpoint_margin, control_weight,
+//              solver: ipopt|structured, viewpoint_distance, viewpoint_margin, control_weight,
 //              personal_space, personal_space_weight,
 //              lookahead, beta, c, gamma, steps, horizon, v_max, omega_max,
 //              a_max, alpha_max, context_sum}
@@ -29,6 +29,7 @@
 
 #include "engine/cone_human.h"
 #include "engine/ellipse_world.h"
+#include "engine/solver_kind.h"
 #include "engine/trial.h"
 #include "engine/world.h"
 #include "guidance/ellipse.h"
@@ -80,6 +81,7 @@ struct SceneGuidance {
   double lookahead_m = TrialConfig{}.lookahead_m;
   double viewpoint_margin_m = TrialConfig{}.viewpoint_margin_m;
   bool viewpoint_ahead = TrialConfig{}.viewpoint_ahead;  // viewpoint: ahead (or heading)
+  SolverKind solver = TrialConfig{}.solver;
   double context_sum = TrialConfig{}.context_sum;
 };
 

@@ -160,6 +160,7 @@ std::vector<TrialRow> RunSweep(const std::vector<Scene>& scenes, const SweepOpti
     row.trial = job.trial;
     row.scene = base.file;
     row.method = job.method;
+    row.solver = base.guidance.solver;
     row.start = job.start;
     row.seed = TrialSeed(base, job.start);
     row.pose = poses[i];
@@ -205,11 +206,12 @@ std::string Optional(const std::optional<double>& v) {
 }
 
 constexpr const char* kColumns[] = {
-    "trial",         "scene",      "method",         "start",      "seed",       "human_x",
-    "human_y",       "human_yaw",  "uav_x",          "uav_y",      "uav_yaw",    "exit_distance_m",
-    "reached",       "tmt_s",      "attention_rate", "collisions", "geodesic_m", "tmt_ratio",
-    "mpc_median_ms", "mpc_p95_ms", "steps",          "solves",     "fallbacks",  "brakes",
-    "regrown",       "stalled"};
+    "trial",      "scene",           "method",          "start",         "seed",
+    "human_x",    "human_y",         "human_yaw",       "uav_x",         "uav_y",
+    "uav_yaw",    "exit_distance_m", "reached",         "tmt_s",         "attention_rate",
+    "collisions", "geodesic_m",      "tmt_ratio",       "mpc_median_ms", "mpc_p95_ms",
+    "steps",      "solves",          "fallbacks",       "brakes",        "regrown",
+    "stalled",    "solver",          "solver_fallbacks"};
 constexpr int kColumnCount = sizeof(kColumns) / sizeof(kColumns[0]);
 
 }  // namespace
@@ -245,7 +247,9 @@ std::string ResultsCsv(const std::vector<TrialRow>& rows) {
                                   std::to_string(s.fallbacks),
                                   std::to_string(s.brakes),
                                   std::to_string(s.regrown),
-                                  s.stalled ? "1" : "0"};
+                                  s.stalled ? "1" : "0",
+                                  ToString(r.solver),
+                                  std::to_string(s.solver_fallbacks)};
     for (int c = 0; c < kColumnCount; ++c) {
       if (fields[c].find_first_of(",\"\n") != std::string::npos) {
         throw std::invalid_argument("results.csv: scene name '" + r.scene +
@@ -342,6 +346,8 @@ std::vector<TrialRow> ParseResultsCsv(const std::string& text, const std::string
     s.brakes = int(integer(next()));
     s.regrown = int(integer(next()));
     s.stalled = integer(next()) != 0;
+    if (!ParseSolverKind(next(), &r.solver)) throw fail("unknown solver '" + f[column - 1] + "'");
+    s.solver_fallbacks = int(integer(next()));
     rows.push_back(std::move(r));
   }
   return rows;
@@ -371,7 +377,7 @@ std::vector<std::pair<std::pair<std::string, GuidanceMethod>, std::vector<const 
 }
 
 struct GroupStats {
-  int trials = 0, reached = 0, stalled = 0, collisions = 0, fallbacks = 0;
+  int trials = 0, reached = 0, stalled = 0, collisions = 0, fallbacks = 0, solver_fallbacks = 0;
   std::vector<double> attention, tmt, ratio, distance;
 };
 
@@ -382,6 +388,7 @@ GroupStats Stats(const std::vector<const TrialRow*>& rows) {
     g.distance.push_back(r->exit_distance_m);
     g.collisions += r->summary.collisions;
     g.fallbacks += r->summary.fallbacks;
+    g.solver_fallbacks += r->summary.solver_fallbacks;
     g.stalled += r->summary.stalled ? 1 : 0;
     if (r->summary.attention_rate) g.attention.push_back(*r->summary.attention_rate);
     if (!r->summary.reached) continue;
@@ -433,6 +440,9 @@ nlohmann::ordered_json SweepSummary(const std::vector<TrialRow>& rows) {
     nlohmann::ordered_json j;
     j["scene"] = key.first;
     j["method"] = ToString(key.second);
+    // A scene's trials share its guidance.solver (run and trials set it
+    // per scene).
+    j["solver"] = ToString(group.front()->solver);
     j["trials"] = g.trials;
     j["success_rate"] = double(g.reached) / g.trials;
     j["stalled"] = g.stalled;
@@ -441,6 +451,7 @@ nlohmann::ordered_json SweepSummary(const std::vector<TrialRow>& rows) {
     j["tmt_ratio"] = MeanMedian(g.ratio);
     j["collisions"] = g.collisions;
     j["fallbacks"] = g.fallbacks;
+    j["solver_fallbacks"] = g.solver_fallbacks;
     j["mean_exit_distance_m"] = Mean(g.distance);
     out.push_back(std::move(j));
   }

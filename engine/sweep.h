@@ -12,6 +12,7 @@
 
 #include "engine/evaluation.h"
 #include "engine/scene.h"
+#include "engine/solver_kind.h"
 
 namespace evacsim::engine {
 
@@ -51,6 +52,7 @@ struct TrialRow {
   int trial = 0;  // its index in the whole sweep: scene, then start, then method
   std::string scene;
   GuidanceMethod method = GuidanceMethod::kContext;
+  SolverKind solver = kDefaultSolver;  // the scene's guidance.solver
   int start = 0;
   std::uint64_t seed = 0;
   StartPose pose;
@@ -84,9 +86,10 @@ std::string ResultsCsv(const std::vector<TrialRow>& rows);
 // Throws std::runtime_error naming `file` and the line on malformed input.
 std::vector<TrialRow> ParseResultsCsv(const std::string& text, const std::string& file);
 
-// Per scene and method: trials, success rate, attention (mean, median), TMT
-// and tmt_ratio (mean, median, of the trials that reached the exit),
-// collisions, fallbacks, and the mean start distance to the exit.
+// Per scene and method: the solver, trials, success rate, attention (mean,
+// median), TMT and tmt_ratio (mean, median, of the trials that reached the
+// exit), collisions, fallbacks, solver fallbacks, and the mean start distance
+// to the exit.
 nlohmann::ordered_json SweepSummary(const std::vector<TrialRow>& rows);
 // Table I's layout, ours beside the paper's (for the scenes simple, maze and
 // forest).

@@ -113,9 +113,9 @@ std::optional<double> PathYawAhead(const std::vector<Eigen::Vector2d>& path,
 }  // namespace
 
 TrialResult RunTrial(const World& world, const guidance::Route& route, const TrialConfig& config,
-                     std::unique_ptr<guidance::NmpcSolver> solver, const StepObserver& observer) {
+                     GuideSolvers solvers, const StepObserver& observer) {
   config.Validate();
-  guidance::Guide guide(config.nmpc, std::move(solver));
+  guidance::Guide guide(config.nmpc, std::move(solvers.primary), std::move(solvers.fallback));
   guide.set_warm_start(config.warm_start);
   guidance::RouteFollower follower(route, config.lookahead_m, config.nmpc.viewpoint_distance);
   ConeHuman human(config.human, config.human_start);

@@ -7,9 +7,11 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "engine/cone_human.h"
+#include "engine/solver_kind.h"
 #include "engine/world.h"
 #include "guidance/guide.h"
 #include "guidance/route_follower.h"
@@ -50,6 +52,9 @@ struct TrialConfig {
   double stall_radius_m = 0.5;
   std::uint64_t seed = 0;
   bool warm_start = true;
+  // The backend RunSceneTrial builds (MakeSimulationSolver); RunTrial itself
+  // flies the solvers it is given.
+  SolverKind solver = kDefaultSolver;
 
   void Validate() const;  // throws std::invalid_argument naming the field
 };
@@ -81,9 +86,18 @@ struct TrialResult {
 // Called after each step with the guide that planned it (for benchmarks).
 using StepObserver = std::function<void(const guidance::Guide&, const TrialStep&)>;
 
+// The guide's solver and, optionally, the one that solves again what it
+// fails (guidance::Guide). A lone solver converts to it.
+struct GuideSolvers {
+  GuideSolvers(std::unique_ptr<guidance::NmpcSolver> primary_solver,
+               std::unique_ptr<guidance::NmpcSolver> fallback_solver = nullptr)
+      : primary(std::move(primary_solver)), fallback(std::move(fallback_solver)) {}
+  std::unique_ptr<guidance::NmpcSolver> primary;
+  std::unique_ptr<guidance::NmpcSolver> fallback;  // may be null
+};
+
 TrialResult RunTrial(const World& world, const guidance::Route& route, const TrialConfig& config,
-                     std::unique_ptr<guidance::NmpcSolver> solver,
-                     const StepObserver& observer = {});
+                     GuideSolvers solvers, const StepObserver& observer = {});
 
 double Median(std::vector<double> values);
 double Percentile(std::vector<double> values, double q);  // q in [0, 1], linear

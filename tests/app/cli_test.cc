@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/solver_kind.h"
 #include "tests/app/run_evacsim.h"
 
 namespace {
@@ -47,6 +48,7 @@ TEST(Cli, RunHelpShowsTheDefaults) {
   EXPECT_THAT(o.out, HasSubstr("--out TEXT=out"));
   EXPECT_THAT(o.out, HasSubstr("--seed"));
   EXPECT_THAT(o.out, HasSubstr("--method"));
+  EXPECT_THAT(o.out, HasSubstr("--solver"));
 }
 
 // A failure is one line on stderr, starting "evacsim: ".
@@ -90,6 +92,7 @@ TEST(Cli, RunOnTheDefaultSceneWritesTrajectoryPictureAndSummary) {
   const nlohmann::json summary = nlohmann::json::parse(ReadText(out / "summary.json"));
   EXPECT_EQ(summary.at("scene"), "scenes/simple.yaml");
   EXPECT_EQ(summary.at("method"), "context");
+  EXPECT_EQ(summary.at("solver"), evacsim::engine::ToString(evacsim::engine::kDefaultSolver));
   EXPECT_EQ(summary.at("seed"), 1);
   EXPECT_EQ(summary.at("reached"), true);
   EXPECT_GT(summary.at("attention_rate").get<double>(), 0.8);
@@ -105,7 +108,7 @@ TEST(Cli, RunOnTheDefaultSceneWritesTrajectoryPictureAndSummary) {
               1e-9);
   EXPECT_GT(summary.at("tmt_ratio").get<double>(), (geodesic - 1.0) / geodesic);
   for (const char* key : {"tmt_s", "mpc_median_ms", "mpc_p95_ms", "solves", "fallbacks", "brakes",
-                          "regrown", "stalled"}) {
+                          "regrown", "stalled", "solver_fallbacks"}) {
     EXPECT_TRUE(summary.contains(key)) << key;
   }
   EXPECT_EQ(ReadText(out / "trajectory.png").substr(0, 8), "\x89PNG\r\n\x1a\n");
@@ -149,6 +152,64 @@ TEST(Cli, SeedAndMethodFlagsOverrideTheScene) {
   const nlohmann::json summary2 = nlohmann::json::parse(ReadText(out / "summary.json"));
   EXPECT_EQ(summary2.at("seed"), 3);
   EXPECT_EQ(summary2.at("method"), "context");
+}
+
+TEST(Cli, SolverFlagAndSceneKeyChooseTheBackend) {
+  const TempDir dir;
+  const fs::path out = dir / "o";
+  const auto run = [&](const std::string& scene, const std::string& flags) {
+    const Output o = Evacsim("run " + Quote(scene) + " " + flags + " --out " + Quote(out.string()));
+    EXPECT_EQ(o.exit_code, 0) << o.err;
+    const nlohmann::json summary = nlohmann::json::parse(ReadText(out / "summary.json"));
+    EXPECT_EQ(nlohmann::json::parse(Lines(o.out).back()), summary);
+    EXPECT_EQ(summary.at("reached"), true) << flags;
+    EXPECT_GE(summary.at("solver_fallbacks").get<int>(), 0);
+    EXPECT_LE(summary.at("solver_fallbacks").get<int>(), summary.at("solves").get<int>());
+    const std::string solver = summary.at("solver");
+    EXPECT_THAT(o.err, HasSubstr("solver " + solver));
+    EXPECT_THAT(o.out, HasSubstr("mpc (" + solver + "): "));
+    EXPECT_THAT(o.out, HasSubstr(" solver fallbacks)"));
+    return summary;
+  };
+  const std::string plain = WriteShortScene(dir);
+  EXPECT_EQ(run(plain, "").at("solver"),
+            evacsim::engine::ToString(evacsim::engine::kDefaultSolver));
+  const nlohmann::json ipopt = run(plain, "--solver ipopt");
+  EXPECT_EQ(ipopt.at("solver"), "ipopt");
+  EXPECT_EQ(ipopt.at("solver_fallbacks"), 0);  // Ipopt alone has no fallback
+  EXPECT_EQ(run(plain, "--solver structured").at("solver"), "structured");
+  // The scene's key, and the flag over it.
+  const TempDir other;
+  const std::string structured = WriteShortScene(other, "guidance: {solver: structured}\n");
+  EXPECT_EQ(run(structured, "").at("solver"), "structured");
+  EXPECT_EQ(run(structured, "--solver ipopt").at("solver"), "ipopt");
+}
+
+TEST(Cli, BadSolverFailsWithOneLine) {
+  const Output o = Evacsim("run --solver foo");
+  ExpectOneLineError(o);
+  EXPECT_THAT(o.err, HasSubstr("--solver: must be ipopt or structured (got 'foo')"));
+  EXPECT_TRUE(o.out.empty()) << o.out;
+  const TempDir dir;
+  const std::string scene = WriteShortScene(dir, "guidance: {solver: foo}\n");
+  const Output bad = Evacsim("run " + Quote(scene) + " --out " + Quote((dir / "o").string()));
+  ExpectOneLineError(bad);
+  EXPECT_THAT(bad.err,
+              HasSubstr(scene + ":5: 'guidance.solver' must be ipopt or structured (got 'foo')"));
+  EXPECT_FALSE(fs::exists(dir / "o"));
+  for (const std::string args : {"bench mpc --solver foo", "bench trials --solver foo",
+                                 "trials scenes/simple.yaml --solver foo"}) {
+    SCOPED_TRACE(args);
+    const Output b = Evacsim(args);
+    ExpectOneLineError(b);
+    EXPECT_THAT(b.err, HasSubstr("'foo'"));
+    EXPECT_TRUE(b.out.empty()) << b.out;
+  }
+  // --compare replays the structured solver's loop: another loop is refused.
+  const Output compare = Evacsim("bench mpc --compare --solver ipopt");
+  ExpectOneLineError(compare);
+  EXPECT_THAT(compare.err, HasSubstr("--compare"));
+  EXPECT_TRUE(compare.out.empty()) << compare.out;
 }
 
 TEST(Cli, HandoffRunsWithoutAGuideAndHasNoAttentionRate) {
@@ -245,6 +306,74 @@ TEST(Cli, BenchTrialsPrintsItsThroughputAsJson) {
               1e-9);
   EXPECT_NEAR(j.at("full_sweep_min").get<double>(), 360.0 / j.at("trials_per_minute").get<double>(),
               1e-9);
+}
+
+TEST(Cli, BenchTrialsTakesTheSolver) {
+  const TempDir dir;
+  const std::string scene = WriteShortScene(dir);
+  const Output o = Evacsim("bench trials " + Quote(scene) +
+                           " --starts 1 --jobs 1 --min-distance 2 --solver structured");
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  const nlohmann::json j = nlohmann::json::parse(Lines(o.out).back());
+  EXPECT_EQ(j.at("solver"), "structured");
+  EXPECT_EQ(j.at("trials"), 3);
+  EXPECT_GE(j.at("solver_fallbacks").get<int>(), 0);
+}
+
+// The bench's JSON figures of one backend.
+void ExpectSolverFigures(const nlohmann::json& f, int solves) {
+  for (const char* key : {"median_ms", "p95_ms", "p99_ms", "max_ms", "mean_iterations"}) {
+    ASSERT_TRUE(f.contains(key)) << key;
+    EXPECT_GE(f.at(key).get<double>(), 0.0) << key;
+  }
+  EXPECT_LE(f.at("median_ms").get<double>(), f.at("p95_ms").get<double>());
+  EXPECT_LE(f.at("p99_ms").get<double>(), f.at("max_ms").get<double>());
+  int counted = 0;
+  for (const auto& [status, n] : f.at("statuses").items()) counted += n.get<int>();
+  EXPECT_EQ(counted, solves);
+  const int usable = f.at("statuses").value("success", 0) + f.at("statuses").value("acceptable", 0);
+  EXPECT_EQ(f.at("failures").get<int>(), solves - usable);
+}
+
+TEST(Cli, BenchMpcRunsTheChosenSolver) {
+  const Output o = Evacsim("bench mpc --solver structured --no-cold");
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  const nlohmann::json j = nlohmann::json::parse(Lines(o.out).back());
+  EXPECT_EQ(j.at("bench"), "mpc");
+  EXPECT_EQ(j.at("solver"), "structured");
+  EXPECT_EQ(j.at("reached"), true);
+  const int solves = j.at("solves").get<int>();
+  EXPECT_GT(solves, 500);
+  ExpectSolverFigures(j, solves);
+  EXPECT_FALSE(j.contains("speedup"));  // no --compare
+  EXPECT_THAT(o.err, HasSubstr("solver structured"));
+}
+
+TEST(Cli, BenchMpcCompareReplaysTheLoopWithBothSolvers) {
+  const Output o = Evacsim("bench mpc --compare");
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  const std::vector<std::string> lines = Lines(o.out);
+  ASSERT_EQ(lines.size(), 1u) << o.out;  // the JSON object alone
+  const nlohmann::json j = nlohmann::json::parse(lines.back());
+  EXPECT_EQ(j.at("solver"), "structured");  // the closed loop's
+  const int solves = j.at("solves").get<int>();
+  EXPECT_GT(solves, 500);
+  ExpectSolverFigures(j.at("structured"), solves);
+  ExpectSolverFigures(j.at("ipopt"), solves);
+  EXPECT_NEAR(j.at("speedup").get<double>(),
+              j.at("ipopt").at("median_ms").get<double>() /
+                  j.at("structured").at("median_ms").get<double>(),
+              1e-9);
+  const int compared = j.at("compared").get<int>();
+  EXPECT_GT(compared, 0);
+  EXPECT_LE(compared, solves);
+  EXPECT_GE(j.at("max_control_diff").get<double>(), 0.0);
+  EXPECT_GE(j.at("max_objective_rel_diff").get<double>(), 0.0);
+  // The existing figures are all still there.
+  for (const char* key : {"seed", "median_ms", "p99_ms", "failures", "fallbacks", "cold_retries",
+                          "ellipse_switches", "reached", "cold_median_ms", "cold_failures"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
 }
 
 TEST(Cli, SceneWithAnUnknownKeyFailsAndWritesNothing) {

@@ -17,6 +17,7 @@
 
 #include "engine/map_generators.h"
 #include "engine/scene.h"
+#include "engine/solver_kind.h"
 #include "guidance/occupancy_grid.h"
 #include "tests/app/run_evacsim.h"
 
@@ -168,7 +169,8 @@ TEST(TrialsCli, WorkersAndMergedShardsGiveTheSingleRunsFiles) {
   EXPECT_EQ(Lines(csv_a)[0],
             "trial,scene,method,start,seed,human_x,human_y,human_yaw,uav_x,uav_y,uav_yaw,"
             "exit_distance_m,reached,tmt_s,attention_rate,collisions,geodesic_m,tmt_ratio,"
-            "mpc_median_ms,mpc_p95_ms,steps,solves,fallbacks,brakes,regrown,stalled");
+            "mpc_median_ms,mpc_p95_ms,steps,solves,fallbacks,brakes,regrown,stalled,solver,"
+            "solver_fallbacks");
   // Two workers: the same files but for the measured solve times.
   EXPECT_EQ(WithoutTiming(ReadText(b / "results.csv")), WithoutTiming(csv_a));
   EXPECT_EQ(ReadText(b / "summary.json"), ReadText(a / "summary.json"));
@@ -218,9 +220,37 @@ TEST(TrialsCli, WorkersAndMergedShardsGiveTheSingleRunsFiles) {
     EXPECT_EQ(g.at("trials"), 2);
     EXPECT_EQ(g.at("success_rate"), 1.0);
     EXPECT_GE(g.at("mean_exit_distance_m").get<double>(), 5.0);
+    EXPECT_EQ(g.at("solver"), evacsim::engine::ToString(evacsim::engine::kDefaultSolver));
+    EXPECT_TRUE(g.contains("solver_fallbacks")) << g;
   }
   EXPECT_TRUE(summary[2].at("attention_rate").at("mean").is_null());
   EXPECT_GT(summary[0].at("attention_rate").at("mean").get<double>(), 0.5);
+}
+
+TEST(TrialsCli, SolverFlagOverridesTheScenesSolver) {
+  const TempDir dir;
+  const fs::path scene = WriteTinyScene(dir);
+  const fs::path out = dir / "out";
+  const Output o = Evacsim("trials " + Quote(scene) +
+                           " --starts 1 --min-distance 5 --methods context --jobs 1 "
+                           "--solver structured --out " +
+                           Quote(out));
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  EXPECT_THAT(Lines(o.err)[0], HasSubstr("seed 3 solver structured"));
+  const std::vector<std::string> lines = Lines(ReadText(out / "results.csv"));
+  ASSERT_EQ(lines.size(), 2u);
+  const std::vector<std::string> header = Fields(lines[0]), row = Fields(lines[1]);
+  ASSERT_EQ(row.size(), header.size());
+  ASSERT_GE(header.size(), 2u);
+  EXPECT_EQ(header[header.size() - 2], "solver");
+  EXPECT_EQ(header.back(), "solver_fallbacks");
+  EXPECT_EQ(row[row.size() - 2], "structured");
+  EXPECT_GE(std::stoi(row.back()), 0);
+  const nlohmann::json summary = nlohmann::json::parse(ReadText(out / "summary.json"));
+  ASSERT_EQ(summary.size(), 1u);
+  EXPECT_EQ(summary[0].at("solver"), "structured");
+  EXPECT_EQ(summary[0].at("solver_fallbacks"), std::stoi(row.back()));
+  EXPECT_EQ(summary[0].at("success_rate"), 1.0);
 }
 
 // ---------------------------------------------------------------- bad input
@@ -325,15 +355,30 @@ TEST(TrialsCliBadInput, BadStartsAndDistances) {
   }
 }
 
+TEST(TrialsCliBadInput, BadSolver) {
+  const TempDir dir;
+  const fs::path scene = WriteTinyScene(dir);
+  ExpectFailsCleanly(TrialsArgs(scene, "--solver foo", dir / "out"), dir / "out",
+                     {"--solver", "'foo'", "ipopt or structured"});
+  const fs::path bad = dir / "bad.yaml";
+  WriteText(bad, ReadText(scene) + "guidance: {solver: foo}\n");
+  ExpectFailsCleanly(
+      TrialsArgs(bad, "", dir / "out"), dir / "out",
+      {bad.string() + ":5: 'guidance.solver' must be ipopt or structured (got 'foo')"});
+}
+
 // A results.csv with the header and two made-up rows.
 std::string TwoRowCsv() {
   const std::string header =
       "trial,scene,method,start,seed,human_x,human_y,human_yaw,uav_x,uav_y,uav_yaw,"
       "exit_distance_m,reached,tmt_s,attention_rate,collisions,geodesic_m,tmt_ratio,"
-      "mpc_median_ms,mpc_p95_ms,steps,solves,fallbacks,brakes,regrown,stalled\n";
+      "mpc_median_ms,mpc_p95_ms,steps,solves,fallbacks,brakes,regrown,stalled,solver,"
+      "solver_fallbacks\n";
   return header +
-         "0,s.yaml,context,0,11,-5,1,0,-3.5,1,0,8,1,7.3,1,0,8.2,0.89,6.9,9.7,73,73,0,0,0,0\n"
-         "1,s.yaml,hand-off,0,11,-5,1,0,-3.5,1,0,8,1,9.5,,0,8.2,1.15,0,0,95,0,0,0,0,0\n";
+         "0,s.yaml,context,0,11,-5,1,0,-3.5,1,0,8,1,7.3,1,0,8.2,0.89,6.9,9.7,73,73,0,0,0,0,"
+         "structured,2\n"
+         "1,s.yaml,hand-off,0,11,-5,1,0,-3.5,1,0,8,1,9.5,,0,8.2,1.15,0,0,95,0,0,0,0,0,structured,"
+         "0\n";
 }
 
 TEST(TrialsCliBadInput, MergeOfAFolderWithoutResults) {
@@ -350,6 +395,12 @@ TEST(TrialsCliBadInput, MergeOfAFolderWithoutResults) {
   const Output o = Evacsim("merge " + Quote(dir / "good") + " --out " + Quote(dir / "m"));
   ASSERT_EQ(o.exit_code, 0) << o.err;
   EXPECT_EQ(ReadText(dir / "m" / "results.csv"), TwoRowCsv());
+  // The solver columns come through into summary.json.
+  const nlohmann::json summary = nlohmann::json::parse(ReadText(dir / "m" / "summary.json"));
+  ASSERT_EQ(summary.size(), 2u);
+  EXPECT_EQ(summary[0].at("solver"), "structured");
+  EXPECT_EQ(summary[0].at("solver_fallbacks"), 2);
+  EXPECT_EQ(summary[1].at("solver_fallbacks"), 0);
 }
 
 TEST(TrialsCliBadInput, MergeWithAMissingShard) {
@@ -386,7 +437,7 @@ TEST(TrialsCliBadInput, MergeOfAMalformedResultsCsv) {
   // A short row, and a file that is not a results.csv at all.
   WriteText(bad, TwoRowCsv() + "4,s.yaml,context,1\n");
   ExpectFailsCleanly("merge " + Quote(dir / "bad") + " --out " + Quote(dir / "m"), dir / "m",
-                     {bad.string() + ":4: ", "expected 26 fields, got 4"});
+                     {bad.string() + ":4: ", "expected 28 fields, got 4"});
   WriteText(bad, "t,x,y\n1,2,3\n");
   ExpectFailsCleanly("merge " + Quote(dir / "bad") + " --out " + Quote(dir / "m"), dir / "m",
                      {bad.string() + ":1: ", "not a results.csv"});

@@ -2,6 +2,7 @@
 evacsim_test_binary(engine_tests integration
   atomic_file_test.cc
   cone_human_test.cc
+  evaluation_test.cc
   geodesic_test.cc
   grid_world_test.cc
   handoff_test.cc

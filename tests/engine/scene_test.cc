@@ -60,6 +60,10 @@ TEST(Scene, OpenAreaSpellsOutTheDefaults) {
   EXPECT_EQ(scene.guidance.lookahead_m, t.lookahead_m);
   EXPECT_EQ(scene.guidance.viewpoint_margin_m, t.viewpoint_margin_m);
   EXPECT_EQ(scene.guidance.viewpoint_ahead, t.viewpoint_ahead);
+  // The solver is left to evacsim's default, so that the default can change
+  // without the file.
+  EXPECT_EQ(scene.guidance.solver, kDefaultSolver);
+  EXPECT_EQ(t.solver, kDefaultSolver);
   EXPECT_EQ(scene.sim.stall_time_s, t.stall_time_s);
   EXPECT_EQ(scene.guidance.context_sum, t.context_sum);
   EXPECT_EQ(scene.sim.dt_s, t.dt_s);
@@ -102,6 +106,20 @@ TEST(Scene, NoContextMethodSwitchesTheContextCostOff) {
   EXPECT_STREQ(ToString(GuidanceMethod::kNoContext), "no-context");
 }
 
+TEST(Scene, SolverNamesParseBackToTheirKind) {
+  for (SolverKind kind : {SolverKind::kIpopt, SolverKind::kStructured}) {
+    SolverKind parsed = kind == SolverKind::kIpopt ? SolverKind::kStructured : SolverKind::kIpopt;
+    EXPECT_TRUE(ParseSolverKind(ToString(kind), &parsed)) << ToString(kind);
+    EXPECT_EQ(parsed, kind);
+  }
+  EXPECT_STREQ(ToString(SolverKind::kIpopt), "ipopt");
+  EXPECT_STREQ(ToString(SolverKind::kStructured), "structured");
+  SolverKind kind = SolverKind::kStructured;
+  EXPECT_FALSE(ParseSolverKind("Ipopt", &kind));
+  EXPECT_FALSE(ParseSolverKind("", &kind));
+  EXPECT_EQ(kind, SolverKind::kStructured);  // untouched
+}
+
 TEST(Scene, RelativePathsResolveAgainstTheSceneFolder) {
   TempDir dir;
   std::filesystem::create_directories(dir / "sub");
@@ -128,7 +146,8 @@ TEST(Scene, ReadsEveryParameter) {
       "guidance: {method: no-context, viewpoint_distance: 1.5, control_weight: 0.2,\n"
       "  lookahead: 4, beta: 3, c: 2, gamma: 0.9, steps: 20, horizon: 4, v_max: 1.8,\n"
       "  omega_max: 1.2, a_max: 1.1, alpha_max: 2.5, context_sum: 0.15, viewpoint: heading,\n"
-      "  viewpoint_margin: 0.4, personal_space: 1.1, personal_space_weight: 2}\n"
+      "  viewpoint_margin: 0.4, personal_space: 1.1, personal_space_weight: 2,\n"
+      "  solver: structured}\n"
       "human: {model: cone, fov_deg: 120, range: 6, speed: 1.2, stop_distance: 0.8,\n"
       "  scan_rate: 0.5}\n"
       "sim: {dt: 0.05, max_time: 60, stall_time: 30, seed: 42}\n";
@@ -156,6 +175,7 @@ TEST(Scene, ReadsEveryParameter) {
   EXPECT_EQ(s.guidance.viewpoint_margin_m, 0.4);
   EXPECT_EQ(s.guidance.nmpc.personal_space, 1.1);
   EXPECT_EQ(s.guidance.nmpc.personal_space_weight, 2.0);
+  EXPECT_EQ(s.guidance.solver, SolverKind::kStructured);
   EXPECT_EQ(s.human.cone.fov_deg, 120.0);
   EXPECT_EQ(s.human.cone.range_m, 6.0);
   EXPECT_EQ(s.human.cone.speed_mps, 1.2);
@@ -167,6 +187,7 @@ TEST(Scene, ReadsEveryParameter) {
   EXPECT_EQ(s.sim.seed, 42u);
   // The ellipse is turned: its long axis runs at 30 degrees.
   const TrialSetup setup = MakeTrialSetup(s);
+  EXPECT_EQ(setup.config.solver, SolverKind::kStructured);
   const Eigen::Vector2d along(9.0 * std::cos(M_PI / 6), 9.0 * std::sin(M_PI / 6));
   EXPECT_TRUE(setup.world->IsFree(along));
   EXPECT_FALSE(setup.world->IsFree(Eigen::Vector2d(9.0, -1.0)));
@@ -220,6 +241,10 @@ const BadCase kBadCases[] = {
      "'guidance.method' must be context, no-context or hand-off (got 'greedy')"},
     {"UnknownViewpointRule", 11, "  viewpoint: sideways", 11,
      "'guidance.viewpoint' must be ahead or heading (got 'sideways')"},
+    {"UnknownSolver", 11, "  solver: foo", 11,
+     "'guidance.solver' must be ipopt or structured (got 'foo')"},
+    {"SolverNotAName", 11, "  solver: [ipopt]", 11,
+     "'guidance.solver' must be a name (got a list of 1)"},
     {"NegativePersonalSpace", 11, "  personal_space: -1", 11,
      "'guidance.personal_space' must be >= 0 (got '-1')"},
     {"NegativeStallTime", 13, "  stall_time: -5", 13, "'sim.stall_time' must be >= 0 (got '-5')"},

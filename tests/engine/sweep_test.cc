@@ -27,6 +27,7 @@
 namespace evacsim::engine {
 namespace {
 
+using ::testing::EndsWith;
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
 
@@ -83,6 +84,7 @@ void ExpectSameRow(const TrialRow& a, const TrialRow& b, bool timing) {
   EXPECT_EQ(a.trial, b.trial);
   EXPECT_EQ(a.scene, b.scene);
   EXPECT_EQ(a.method, b.method);
+  EXPECT_EQ(a.solver, b.solver);
   EXPECT_EQ(a.start, b.start);
   EXPECT_EQ(a.seed, b.seed);
   ExpectSamePose(a.pose.human, b.pose.human);
@@ -105,6 +107,7 @@ void ExpectSameRow(const TrialRow& a, const TrialRow& b, bool timing) {
   EXPECT_EQ(s.brakes, t.brakes);
   EXPECT_EQ(s.regrown, t.regrown);
   EXPECT_EQ(s.stalled, t.stalled);
+  EXPECT_EQ(s.solver_fallbacks, t.solver_fallbacks);
 }
 
 void ExpectSameRows(const std::vector<TrialRow>& a, const std::vector<TrialRow>& b, bool timing) {
@@ -430,6 +433,28 @@ TEST(RunSweep, AStartThatCannotBePlacedFailsTheSweepNamingTheScene) {
   }
 }
 
+TEST(RunSweep, EveryRowHasItsScenesSolverAndTheStructuredOneIsTheSameOnTwoWorkers) {
+  Scene scene = Tiny();
+  scene.guidance.solver = SolverKind::kStructured;
+  SweepOptions options = TinyOptions(1);
+  options.methods = {GuidanceMethod::kContext, GuidanceMethod::kHandoff};
+  const std::vector<TrialRow> rows = RunSweep({scene}, options);
+  ASSERT_EQ(rows.size(), 4u);
+  for (const TrialRow& r : rows) {
+    SCOPED_TRACE("trial " + std::to_string(r.trial));
+    EXPECT_EQ(r.solver, SolverKind::kStructured);
+    EXPECT_TRUE(r.summary.reached);
+    EXPECT_GE(r.summary.solver_fallbacks, 0);
+    EXPECT_LE(r.summary.solver_fallbacks, r.summary.solves);
+  }
+  EXPECT_GT(rows[0].summary.solves, 0);
+  EXPECT_EQ(rows[1].summary.solver_fallbacks, 0);  // hand-off: nothing solved
+  ExpectSameRows(ParseResultsCsv(ResultsCsv(rows), "r.csv"), rows, /*timing=*/true);
+  // No wall-clock limit in a simulation: the rows do not depend on the load.
+  options.jobs = 2;
+  ExpectSameRows(RunSweep({scene}, options), rows, /*timing=*/false);
+}
+
 // -------------------------------------------------------------- results.csv
 
 // Rows with every kind of value: optional fields empty and set, an infinite
@@ -456,12 +481,15 @@ std::vector<TrialRow> HandMadeRows() {
   rows[0].summary.fallbacks = 1;
   rows[0].summary.brakes = 3;
   rows[0].summary.regrown = 5;
+  rows[0].solver = SolverKind::kStructured;
+  rows[0].summary.solver_fallbacks = 4;
   rows[1] = rows[0];
   rows[1].trial = 7;
   rows[1].method = GuidanceMethod::kHandoff;
   rows[1].summary.attention_rate = std::nullopt;  // hand-off: no guide
   rows[1].summary.solves = 0;
   rows[1].summary.mpc_median_ms = 0.0;
+  rows[1].summary.solver_fallbacks = 0;
   rows[2] = rows[0];
   rows[2].trial = 12;
   rows[2].scene = "maze with spaces.yaml";
@@ -472,6 +500,8 @@ std::vector<TrialRow> HandMadeRows() {
   rows[2].summary.tmt_ratio = std::nullopt;
   rows[2].summary.attention_rate = 0.0;
   rows[2].seed = 0;
+  rows[2].solver = SolverKind::kIpopt;
+  rows[2].summary.solver_fallbacks = 0;
   return rows;
 }
 
@@ -498,8 +528,11 @@ TEST(ResultsCsv, HasTheHeaderAndEmptyFieldsForWhatIsNotThere) {
   EXPECT_EQ(header,
             "trial,scene,method,start,seed,human_x,human_y,human_yaw,uav_x,uav_y,uav_yaw,"
             "exit_distance_m,reached,tmt_s,attention_rate,collisions,geodesic_m,tmt_ratio,"
-            "mpc_median_ms,mpc_p95_ms,steps,solves,fallbacks,brakes,regrown,stalled");
+            "mpc_median_ms,mpc_p95_ms,steps,solves,fallbacks,brakes,regrown,stalled,solver,"
+            "solver_fallbacks");
   EXPECT_THAT(first, StartsWith("0,scenes/simple.yaml,context,0,9223372036854775807,0.1,"));
+  EXPECT_THAT(first, EndsWith(",1404,1404,1,3,5,0,structured,4"));
+  EXPECT_THAT(failed, EndsWith(",5,1,ipopt,0"));
   EXPECT_THAT(handoff, HasSubstr(",hand-off,"));
   EXPECT_THAT(handoff, HasSubstr(",140.39999999999998,,2,61.7,"));     // no attention
   EXPECT_THAT(failed, HasSubstr(",0,140.39999999999998,0,2,,,6.3,"));  // no geodesic, no ratio
@@ -539,9 +572,9 @@ TEST(ResultsCsv, MalformedInputNamesTheFileAndLine) {
               StartsWith("shard/results.csv:1: not a results.csv"));
   // Line 3 (the second row) broken in turn.
   std::string short_row = lines[1].substr(0, lines[1].rfind(','));
-  EXPECT_EQ(ParseError(with_line3(short_row)), "shard/results.csv:3: expected 26 fields, got 25");
+  EXPECT_EQ(ParseError(with_line3(short_row)), "shard/results.csv:3: expected 28 fields, got 27");
   EXPECT_EQ(ParseError(with_line3(lines[1] + ",1")),
-            "shard/results.csv:3: expected 26 fields, got 27");
+            "shard/results.csv:3: expected 28 fields, got 29");
   std::string bad_number = lines[1];
   bad_number.replace(bad_number.find(",0.1,"), 5, ",0.1x,");
   EXPECT_EQ(ParseError(with_line3(bad_number)),
@@ -556,6 +589,17 @@ TEST(ResultsCsv, MalformedInputNamesTheFileAndLine) {
   std::string bad_seed = lines[1];
   bad_seed.replace(bad_seed.find(",9223372036854775807,"), 21, ",-1,");
   EXPECT_EQ(ParseError(with_line3(bad_seed)), "shard/results.csv:3: bad seed");
+  std::string bad_solver = lines[1];
+  bad_solver.replace(bad_solver.rfind(",structured,"), 12, ",foo,");
+  EXPECT_EQ(ParseError(with_line3(bad_solver)), "shard/results.csv:3: unknown solver 'foo'");
+  std::string bad_count = lines[1];
+  bad_count.replace(bad_count.rfind(',') + 1, std::string::npos, "x");
+  EXPECT_EQ(ParseError(with_line3(bad_count)),
+            "shard/results.csv:3: column solver_fallbacks: not an integer ('x')");
+  // A results.csv from before the solver columns is refused, not misread.
+  std::string old_header = header;
+  old_header.replace(old_header.find(",solver,solver_fallbacks"), 24, "");
+  EXPECT_THAT(ParseError(old_header), StartsWith("shard/results.csv:1: not a results.csv"));
   // Every message is one line.
   EXPECT_EQ(ParseError(with_line3(bad_number)).find('\n'), std::string::npos);
 }
@@ -565,7 +609,7 @@ TEST(ResultsCsv, MalformedInputNamesTheFileAndLine) {
 // A row of `scene` and `method` with the figures that the summary reads.
 TrialRow Row(const std::string& scene, GuidanceMethod method, bool reached, double tmt,
              std::optional<double> attention, std::optional<double> ratio, double distance,
-             int collisions = 0, int fallbacks = 0) {
+             int collisions = 0, int fallbacks = 0, int solver_fallbacks = 0) {
   TrialRow r;
   r.scene = scene;
   r.method = method;
@@ -576,6 +620,8 @@ TrialRow Row(const std::string& scene, GuidanceMethod method, bool reached, doub
   r.summary.tmt_ratio = ratio;
   r.summary.collisions = collisions;
   r.summary.fallbacks = fallbacks;
+  r.summary.solver_fallbacks = solver_fallbacks;
+  r.solver = method == GuidanceMethod::kNoContext ? SolverKind::kStructured : SolverKind::kIpopt;
   return r;
 }
 
@@ -588,7 +634,7 @@ std::vector<TrialRow> SummaryRows() {
       Row("scenes/simple.yaml", ctx, true, 120.0, 0.9, 1.4, 50.0),
       Row("scenes/simple.yaml", ctx, false, 600.0, 0.5, 5.0, 45.0, 2, 0),  // not reached
       Row("scenes/simple.yaml", ctx, true, 150.0, 1.0, 1.6, 45.0),
-      Row("maps/maze.yaml", noc, false, 600.0, 0.25, std::nullopt, 30.0),
+      Row("maps/maze.yaml", noc, false, 600.0, 0.25, std::nullopt, 30.0, 0, 0, 7),
       Row("forest.yaml", ctx, true, 10.0, 1.0, std::nullopt, 20.0),
       Row("elsewhere/hall.yaml", noc, true, 33.0, 0.75, 1.1, 12.0),
   };
@@ -612,6 +658,8 @@ TEST(SweepSummary, GivesTheMeansMediansAndRatesOfEachSceneAndMethod) {
   EXPECT_DOUBLE_EQ(ctx["tmt_ratio"]["median"].get<double>(), 1.4);
   EXPECT_EQ(ctx["collisions"], 3);
   EXPECT_EQ(ctx["fallbacks"], 2);
+  EXPECT_EQ(ctx["solver"], "ipopt");
+  EXPECT_EQ(ctx["solver_fallbacks"], 0);
   EXPECT_DOUBLE_EQ(ctx["mean_exit_distance_m"].get<double>(), 45.0);
 
   const nlohmann::ordered_json& off = s[1];
@@ -624,6 +672,8 @@ TEST(SweepSummary, GivesTheMeansMediansAndRatesOfEachSceneAndMethod) {
   const nlohmann::ordered_json& maze = s[2];
   EXPECT_EQ(maze["scene"], "maps/maze.yaml");
   EXPECT_EQ(maze["method"], "no-context");
+  EXPECT_EQ(maze["solver"], "structured");
+  EXPECT_EQ(maze["solver_fallbacks"], 7);
   EXPECT_DOUBLE_EQ(maze["success_rate"].get<double>(), 0.0);
   EXPECT_TRUE(maze["tmt_s"]["mean"].is_null());  // none reached
   EXPECT_TRUE(maze["tmt_ratio"]["median"].is_null());
