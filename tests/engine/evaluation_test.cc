@@ -66,9 +66,10 @@ TEST(Evaluation, AFailingPrimaryFallsBackOnIpoptAndIsCounted) {
 }
 
 TEST(Evaluation, IpoptAloneHasNoSolverFallbacks) {
-  const Scene scene = ParseScene(kShortYaml, "short.yaml");
+  const Scene scene =
+      ParseScene(kShortYaml + std::string("guidance: {solver: ipopt}\n"), "short.yaml");
   const TrialSetup setup = MakeTrialSetup(scene);
-  EXPECT_EQ(setup.config.solver, SolverKind::kIpopt);
+  ASSERT_EQ(setup.config.solver, SolverKind::kIpopt);
   const TrialResult result = RunSceneTrial(scene, setup);
   EXPECT_TRUE(result.reached);
   EXPECT_EQ(result.guide.solver_fallbacks, 0);
