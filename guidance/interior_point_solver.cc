@@ -6,10 +6,12 @@
 //
 // Each Newton step solves the condensed KKT system with StageKkt, which
 // factors it stage by stage in O(N); the rest is what a nonconvex NLP needs:
-// inertia control by primal regularisation, an l1 exact-penalty merit line
-// search with fraction-to-the-boundary, a monotone barrier update, primal and
-// dual warm starts, and statuses that only call a point a success when it
-// meets the tolerances.
+// inertia control by primal regularisation, Ipopt's filter line search with
+// second-order corrections and fraction-to-the-boundary, a monotone barrier
+// update, least-squares multipliers for a cold start, primal and dual warm
+// starts, and statuses that only call a point a success when it meets the
+// tolerances. There is no restoration phase: where Ipopt would enter one,
+// this solver reports a failure (the guide then asks Ipopt).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -37,12 +39,20 @@ constexpr double kColdMu = 0.1;           // [mu_init]
 constexpr double kColdPush = 1e-2;        // [bound_push], [bound_frac]
 constexpr double kTauMin = 0.99;          // [tau_min]
 constexpr double kSigmaSafeguard = 1e10;  // [kappa_sigma]
-constexpr double kArmijo = 1e-4;          // sufficient decrease of the merit
-constexpr double kPenaltyRho = 0.1;       // share of the decrease owed to feasibility
-constexpr int kMaxBacktracks = 40;
+// The filter line search (Wachter and Biegler 2006, Sec. 2.3).
+constexpr double kGammaTheta = 1e-5;                // [filter_margin_fact] of theta
+constexpr double kGammaPhi = 1e-8;                  // of the barrier objective
+constexpr double kSwitchDelta = 1.0;                // [delta]
+constexpr double kSwitchTheta = 1.1;                // [s_theta]
+constexpr double kSwitchPhi = 2.3;                  // [s_phi]
+constexpr double kArmijo = 1e-8;                    // [eta_phi]
+constexpr double kAlphaMinFrac = 0.05;              // [alpha_min_frac]
+constexpr double kSocKappa = 0.99;                  // [kappa_soc]
+constexpr int kMaxSoc = 4;                          // [max_soc]
+constexpr double kMaxLsMultiplier = 1e3;            // [constr_mult_init_max]
 constexpr double kFirstHessianPerturbation = 1e-4;  // [first_hessian_perturbation]
 constexpr double kMaxHessianPerturbation = 1e20;
-constexpr double kJacobianPerturbation = 1e-8;      // [jacobian_regularization_value]
+constexpr double kJacobianPerturbation = 1e-8;  // [jacobian_regularization_value]
 
 class InteriorPointSolver : public NmpcSolver {
  public:
@@ -78,8 +88,19 @@ class InteriorPointSolver : public NmpcSolver {
   };
   Errors Measure(double mu);
   bool FactorWithInertiaControl(double mu);
-  void ComputeStep(double mu);
-  double Merit(const double* z, const double* s, const double* g, double mu, double nu) const;
+  // The Newton step of the barrier problem at mu, for constraint residuals
+  // c (g(z) with the inequality rows as g_I + s - 1): step_ = (dz, dlambda)
+  // and ds_ (Ipopt's second-order correction solves it again with other c).
+  void ComputeStep(double mu, const VectorXd& c);
+  // The bound-multiplier steps and the largest fraction-to-the-boundary
+  // step sizes for the current step.
+  void DualSteps(double mu, double tau, double* alpha_primal, double* alpha_dual);
+  // theta (l1 constraint violation) and phi (barrier objective) at (z, s)
+  // with constraint values g.
+  double Theta(const VectorXd& g, const VectorXd& s) const;
+  double Phi(const VectorXd& z, const VectorXd& s, double mu) const;
+  void Residuals(const VectorXd& g, const VectorXd& s, VectorXd* c) const;
+  void LeastSquaresMultipliers();
   double BarrierGap(int j, const double* z, bool upper) const {
     return upper ? hi_[j] - z[j] : z[j] - lo_[j];
   }
@@ -94,11 +115,11 @@ class InteriorPointSolver : public NmpcSolver {
   // Iterate: primal z, slacks s of the inequality rows, multipliers.
   VectorXd z_, s_, lambda_, zl_, zu_, v_;
   // Evaluations at z_.
-  double f_ = 0.0;
   VectorXd g_, grad_, jac_, hess_, rd_;
   // Newton step and line search.
   VectorXd primal_diag_, row_diag_, step_, residual_, correction_;
-  VectorXd ds_, dv_, dzl_, dzu_, z_trial_, s_trial_, g_trial_;
+  VectorXd ds_, dv_, dzl_, dzu_, z_trial_, s_trial_, g_trial_, c_, c_soc_, c_trial_;
+  std::vector<std::pair<double, double>> filter_;  // (theta, phi) pairs a trial must beat
   double delta_w_ = 0.0, last_delta_w_ = 0.0;
 };
 
@@ -125,7 +146,8 @@ void InteriorPointSolver::Prepare(const NmpcProblem& problem) {
   for (VectorXd* v : {&z_, &zl_, &zu_, &grad_, &rd_, &primal_diag_, &dzl_, &dzu_, &z_trial_}) {
     v->setZero(n_);
   }
-  for (VectorXd* v : {&lambda_, &g_, &row_diag_, &g_trial_}) v->setZero(m_);
+  for (VectorXd* v : {&lambda_, &g_, &row_diag_, &g_trial_, &c_, &c_soc_, &c_trial_})
+    v->setZero(m_);
   for (VectorXd* v : {&s_, &v_, &ds_, &dv_, &s_trial_}) v->setZero(m_in_);
   for (VectorXd* v : {&step_, &residual_, &correction_}) v->setZero(n_ + m_);
   jac_.setZero(Eigen::Index(problem.jacobian_rows().size()));
@@ -160,10 +182,35 @@ void InteriorPointSolver::Initialize(const NmpcProblem& problem, const Iterate& 
     for (int j : upper_) zu_[j] = std::max(start.z_upper[j], push);
     for (int i = 0; i < m_in_; ++i) v_[i] = std::max(lambda_[m_eq_ + i], push);
   } else {
-    lambda_.setZero();
     for (int j : lower_) zl_[j] = 1.0;
     for (int j : upper_) zu_[j] = 1.0;
     v_.setOnes();
+    LeastSquaresMultipliers();
+  }
+}
+
+// Ipopt's constraint multipliers for a cold start: those that minimise the
+// dual residual, from [I J'; J D] [w; lambda] = [-(grad f - zl + zu); 0; v]
+// with D = 0 on the equality rows and -I on the inequality rows (their
+// slacks eliminated). Dropped if they come out larger than
+// kMaxLsMultiplier, as Ipopt does.
+void InteriorPointSolver::LeastSquaresMultipliers() {
+  const NmpcProblem& p = *prepared_for_;
+  lambda_.setZero();
+  p.ObjectiveGradient(z_.data(), grad_.data());
+  p.JacobianValues(z_.data(), jac_.data());
+  hess_.setZero();
+  primal_diag_.setOnes();
+  row_diag_.head(m_eq_).setZero();
+  row_diag_.tail(m_in_).setConstant(-1.0);
+  kkt_->Assemble(hess_.data(), jac_.data(), primal_diag_.data(), row_diag_.data());
+  if (!kkt_->Factor()) return;
+  step_.head(n_) = -(grad_ - zl_ + zu_);
+  step_.segment(n_, m_eq_).setZero();
+  step_.tail(m_in_) = v_;
+  kkt_->Solve(step_);
+  if (step_.tail(m_).allFinite() && step_.tail(m_).lpNorm<Eigen::Infinity>() <= kMaxLsMultiplier) {
+    lambda_ = step_.tail(m_);
   }
 }
 
@@ -211,7 +258,8 @@ bool InteriorPointSolver::FactorWithInertiaControl(double mu) {
     for (int j : lower_) primal_diag_[j] += zl_[j] / BarrierGap(j, z_.data(), false);
     for (int j : upper_) primal_diag_[j] += zu_[j] / BarrierGap(j, z_.data(), true);
     for (int i = 0; i < m_eq_; ++i) row_diag_[i] = -delta_c;
-    for (int i = 0; i < m_in_; ++i) row_diag_[m_eq_ + i] = -1.0 / (v_[i] / s_[i] + delta_w) - delta_c;
+    for (int i = 0; i < m_in_; ++i)
+      row_diag_[m_eq_ + i] = -1.0 / (v_[i] / s_[i] + delta_w) - delta_c;
     kkt_->Assemble(hess_.data(), jac_.data(), primal_diag_.data(), row_diag_.data());
     const bool factored = kkt_->Factor();
     const Inertia& in = kkt_->inertia();
@@ -222,7 +270,8 @@ bool InteriorPointSolver::FactorWithInertiaControl(double mu) {
       continue;
     }
     if (delta_w == 0.0) {
-      delta_w = last_delta_w_ == 0.0 ? kFirstHessianPerturbation : std::max(1e-20, last_delta_w_ / 3);
+      delta_w =
+          last_delta_w_ == 0.0 ? kFirstHessianPerturbation : std::max(1e-20, last_delta_w_ / 3);
     } else {
       delta_w *= last_delta_w_ == 0.0 ? 100.0 : 8.0;
     }
@@ -233,19 +282,17 @@ bool InteriorPointSolver::FactorWithInertiaControl(double mu) {
   return true;
 }
 
-// The Newton step of the barrier problem at mu: step_ = (dz, dlambda), then
-// the slack and bound-multiplier steps that were eliminated from it.
-void InteriorPointSolver::ComputeStep(double mu) {
+void InteriorPointSolver::ComputeStep(double mu, const VectorXd& c) {
   auto dz = step_.head(n_);
   dz = -rd_;
   // -rd_ holds the bound multipliers; the barrier gradient replaces them.
   for (int j : lower_) dz[j] += mu / BarrierGap(j, z_.data(), false) - zl_[j];
   for (int j : upper_) dz[j] += zu_[j] - mu / BarrierGap(j, z_.data(), true);
-  for (int i = 0; i < m_eq_; ++i) step_[n_ + i] = -g_[i];
+  step_.segment(n_, m_eq_) = -c.head(m_eq_);
   for (int i = 0; i < m_in_; ++i) {
     const int r = m_eq_ + i;
     const double sigma = v_[i] / s_[i] + delta_w_;
-    step_[n_ + r] = -(g_[r] + s_[i] - 1.0) + (lambda_[r] - mu / s_[i]) / sigma;
+    step_[n_ + r] = -c[r] + (lambda_[r] - mu / s_[i]) / sigma;
   }
   residual_ = step_;
   kkt_->Solve(step_);
@@ -259,29 +306,52 @@ void InteriorPointSolver::ComputeStep(double mu) {
   for (int i = 0; i < m_in_; ++i) {
     const int r = m_eq_ + i;
     ds_[i] = (mu / s_[i] - lambda_[r] - step_[n_ + r]) / (v_[i] / s_[i] + delta_w_);
-    dv_[i] = mu / s_[i] - v_[i] - v_[i] / s_[i] * ds_[i];
-  }
-  dzl_.setZero();
-  dzu_.setZero();
-  for (int j : lower_) {
-    const double gap = BarrierGap(j, z_.data(), false);
-    dzl_[j] = mu / gap - zl_[j] - zl_[j] / gap * step_[j];
-  }
-  for (int j : upper_) {
-    const double gap = BarrierGap(j, z_.data(), true);
-    dzu_[j] = mu / gap - zu_[j] + zu_[j] / gap * step_[j];
   }
 }
 
-double InteriorPointSolver::Merit(const double* z, const double* s, const double* g, double mu,
-                                  double nu) const {
-  double phi = prepared_for_->Objective(z), theta = 0.0;
-  for (int j : lower_) phi -= mu * std::log(BarrierGap(j, z, false));
-  for (int j : upper_) phi -= mu * std::log(BarrierGap(j, z, true));
+void InteriorPointSolver::DualSteps(double mu, double tau, double* alpha_primal,
+                                    double* alpha_dual) {
+  const auto dz = step_.head(n_);
+  double alpha_p = 1.0, alpha_d = 1.0;
+  auto limit = [tau](double gap, double d, double& alpha) {
+    if (d < 0.0) alpha = std::min(alpha, -tau * gap / d);
+  };
+  for (int j : lower_) {
+    const double gap = BarrierGap(j, z_.data(), false);
+    dzl_[j] = mu / gap - zl_[j] - zl_[j] / gap * dz[j];
+    limit(gap, dz[j], alpha_p);
+    limit(zl_[j], dzl_[j], alpha_d);
+  }
+  for (int j : upper_) {
+    const double gap = BarrierGap(j, z_.data(), true);
+    dzu_[j] = mu / gap - zu_[j] + zu_[j] / gap * dz[j];
+    limit(gap, -dz[j], alpha_p);
+    limit(zu_[j], dzu_[j], alpha_d);
+  }
+  for (int i = 0; i < m_in_; ++i) {
+    dv_[i] = mu / s_[i] - v_[i] - v_[i] / s_[i] * ds_[i];
+    limit(s_[i], ds_[i], alpha_p);
+    limit(v_[i], dv_[i], alpha_d);
+  }
+  *alpha_primal = alpha_p;
+  *alpha_dual = alpha_d;
+}
+
+void InteriorPointSolver::Residuals(const VectorXd& g, const VectorXd& s, VectorXd* c) const {
+  c->head(m_eq_) = g.head(m_eq_);
+  c->tail(m_in_) = g.tail(m_in_) + s - VectorXd::Ones(m_in_);
+}
+
+double InteriorPointSolver::Theta(const VectorXd& g, const VectorXd& s) const {
+  return g.head(m_eq_).lpNorm<1>() + (g.tail(m_in_) + s - VectorXd::Ones(m_in_)).lpNorm<1>();
+}
+
+double InteriorPointSolver::Phi(const VectorXd& z, const VectorXd& s, double mu) const {
+  double phi = prepared_for_->Objective(z.data());
+  for (int j : lower_) phi -= mu * std::log(BarrierGap(j, z.data(), false));
+  for (int j : upper_) phi -= mu * std::log(BarrierGap(j, z.data(), true));
   for (int i = 0; i < m_in_; ++i) phi -= mu * std::log(s[i]);
-  for (int i = 0; i < m_eq_; ++i) theta += std::abs(g[i]);
-  for (int i = 0; i < m_in_; ++i) theta += std::abs(g[m_eq_ + i] + s[i] - 1.0);
-  return phi + nu * theta;
+  return phi;
 }
 
 SolveStatus InteriorPointSolver::Run(const NmpcProblem& problem, const Iterate& start,
@@ -292,102 +362,133 @@ SolveStatus InteriorPointSolver::Run(const NmpcProblem& problem, const Iterate& 
   const int max_iter = warm ? settings_.warm_max_iter : settings_.max_iter;
   double mu = warm ? settings_.warm_mu_init : kColdMu;
   const double mu_min = std::min(settings_.tol, kCompInfTol) / (kBarrierTolFactor + 1.0);
-  double nu = 1.0;  // l1 penalty of the merit, raised as the steps need
   last_delta_w_ = 0.0;
-  const auto& hr = problem.hessian_rows();
-  const auto& hc = problem.hessian_cols();
+  // The filter's envelope (Ipopt's theta_max and theta_min).
+  const double theta0 = Theta(g_, s_);
+  const double theta_max = 1e4 * std::max(1.0, theta0);
+  const double theta_min = 1e-4 * std::max(1.0, theta0);
+  filter_.clear();
+  double filter_mu = mu;
 
   for (int iter = 0;; ++iter) {
     result->iterations = iter;
-    f_ = problem.Objective(z_.data());
     problem.ObjectiveGradient(z_.data(), grad_.data());
     problem.JacobianValues(z_.data(), jac_.data());
-    if (!std::isfinite(f_) || !grad_.allFinite() || !jac_.allFinite() || !g_.allFinite()) {
+    if (!grad_.allFinite() || !jac_.allFinite() || !g_.allFinite()) {
       return SolveStatus::kNumericalFailure;
     }
     Errors e = Measure(mu);
-    const bool acceptable =
-        e.scaled <= settings_.acceptable_tol && e.primal <= kAcceptableViol;
+    const bool acceptable = e.scaled <= settings_.acceptable_tol && e.primal <= kAcceptableViol;
     if (e.scaled <= settings_.tol && e.primal <= settings_.constr_viol_tol &&
         e.dual <= kDualInfTol && e.complementarity <= kCompInfTol) {
       return SolveStatus::kSuccess;
     }
-    if (iter >= max_iter) return acceptable ? SolveStatus::kAcceptable : SolveStatus::kMaxIterations;
+    if (iter >= max_iter)
+      return acceptable ? SolveStatus::kAcceptable : SolveStatus::kMaxIterations;
     if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() >
         settings_.max_wall_s) {
       return SolveStatus::kTimeLimit;
     }
-    // Monotone barrier update: mu falls once its subproblem is solved.
+    // Monotone barrier update: mu falls once its subproblem is solved, and
+    // each barrier problem has its own filter.
     while (mu > mu_min && e.barrier <= kBarrierTolFactor * mu) {
       mu = std::max(mu_min, std::min(kMuLinear * mu, std::pow(mu, kMuPower)));
       e = Measure(mu);
     }
+    if (mu != filter_mu) filter_.clear(), filter_mu = mu;
 
     problem.HessianValues(z_.data(), 1.0, lambda_.data(), hess_.data());
     if (!hess_.allFinite()) return SolveStatus::kNumericalFailure;
     if (!FactorWithInertiaControl(mu)) {
       return acceptable ? SolveStatus::kAcceptable : SolveStatus::kNumericalFailure;
     }
-    ComputeStep(mu);
-    const auto dz = step_.head(n_);
-    if (!step_.allFinite()) return acceptable ? SolveStatus::kAcceptable : SolveStatus::kNumericalFailure;
-
-    // Fraction to the boundary.
+    Residuals(g_, s_, &c_);
+    ComputeStep(mu, c_);
+    if (!step_.allFinite())
+      return acceptable ? SolveStatus::kAcceptable : SolveStatus::kNumericalFailure;
     const double tau = std::max(kTauMin, 1.0 - mu);
-    double alpha_p = 1.0, alpha_d = 1.0;
-    auto limit = [tau](double gap, double d, double& alpha) {
-      if (d < 0.0) alpha = std::min(alpha, -tau * gap / d);
-    };
-    for (int j : lower_) {
-      limit(BarrierGap(j, z_.data(), false), dz[j], alpha_p);
-      limit(zl_[j], dzl_[j], alpha_d);
-    }
-    for (int j : upper_) {
-      limit(BarrierGap(j, z_.data(), true), -dz[j], alpha_p);
-      limit(zu_[j], dzu_[j], alpha_d);
-    }
-    for (int i = 0; i < m_in_; ++i) {
-      limit(s_[i], ds_[i], alpha_p);
-      limit(v_[i], dv_[i], alpha_d);
-    }
+    double alpha_p, alpha_d;
+    DualSteps(mu, tau, &alpha_p, &alpha_d);
 
-    // The merit's directional derivative and its penalty (Nocedal and
-    // Wright, 18.36): nu makes the step a descent direction of the merit.
-    double slope = grad_.dot(dz), curvature = 0.0, theta = 0.0;
-    for (int j : lower_) slope -= mu * dz[j] / BarrierGap(j, z_.data(), false);
-    for (int j : upper_) slope += mu * dz[j] / BarrierGap(j, z_.data(), true);
-    for (int i = 0; i < m_in_; ++i) slope -= mu * ds_[i] / s_[i];
-    for (size_t t = 0; t < hr.size(); ++t) {
-      curvature += (hr[t] == hc[t] ? 1.0 : 2.0) * hess_[t] * dz[hr[t]] * dz[hc[t]];
+    // Filter line search on theta and phi.
+    const double theta = c_.lpNorm<1>(), phi = Phi(z_, s_, mu);
+    auto slope_of = [&] {
+      double slope = grad_.dot(step_.head(n_));
+      for (int j : lower_) slope -= mu * step_[j] / BarrierGap(j, z_.data(), false);
+      for (int j : upper_) slope += mu * step_[j] / BarrierGap(j, z_.data(), true);
+      for (int i = 0; i < m_in_; ++i) slope -= mu * ds_[i] / s_[i];
+      return slope;
+    };
+    const double slope = slope_of();
+    const bool switching_possible = slope < 0.0 && theta <= theta_min;
+    double alpha_min = kGammaTheta;
+    if (slope < 0.0) {
+      alpha_min =
+          std::min({kGammaTheta, kGammaPhi * theta / -slope,
+                    kSwitchDelta * std::pow(theta, kSwitchTheta) / std::pow(-slope, kSwitchPhi)});
     }
-    for (int j = 0; j < n_; ++j) curvature += primal_diag_[j] * dz[j] * dz[j];
-    for (int i = 0; i < m_in_; ++i) curvature += (v_[i] / s_[i] + delta_w_) * ds_[i] * ds_[i];
-    for (int i = 0; i < m_eq_; ++i) theta += std::abs(g_[i]);
-    for (int i = 0; i < m_in_; ++i) theta += std::abs(g_[m_eq_ + i] + s_[i] - 1.0);
-    if (theta > 0.0) {
-      const double needed = (slope + 0.5 * std::max(0.0, curvature)) / ((1.0 - kPenaltyRho) * theta);
-      if (nu < needed) nu = needed + 1.0;
-    }
-    const double merit0 = Merit(z_.data(), s_.data(), g_.data(), mu, nu);
-    const double descent = slope - nu * theta;
+    alpha_min *= kAlphaMinFrac;
+    bool phi_type = false;
+    // Whether a trial point with (theta_t, phi_t), reached with step size a,
+    // is acceptable; sets phi_type when the Armijo case decided it.
+    auto acceptable_point = [&](double theta_t, double phi_t, double a) {
+      if (!std::isfinite(phi_t) || !std::isfinite(theta_t) || theta_t > theta_max) return false;
+      for (const auto& [ft, fp] : filter_) {
+        if (theta_t >= ft && phi_t >= fp) return false;
+      }
+      phi_type = switching_possible &&
+                 a * std::pow(-slope, kSwitchPhi) > kSwitchDelta * std::pow(theta, kSwitchTheta);
+      if (phi_type) return phi_t <= phi + kArmijo * a * slope;
+      return theta_t <= (1.0 - kGammaTheta) * theta || phi_t <= phi - kGammaPhi * theta;
+    };
+    // The point a along the current step.
+    auto try_point = [&](double a) {
+      z_trial_ = z_ + a * step_.head(n_);
+      s_trial_ = s_ + a * ds_;
+      problem.Constraints(z_trial_.data(), g_trial_.data());
+      return std::pair{Theta(g_trial_, s_trial_), Phi(z_trial_, s_trial_, mu)};
+    };
 
     double alpha = alpha_p;
     bool accepted = false;
-    for (int b = 0; b < kMaxBacktracks; ++b, alpha *= 0.5) {
-      z_trial_ = z_ + alpha * dz;
-      s_trial_ = s_ + alpha * ds_;
-      problem.Constraints(z_trial_.data(), g_trial_.data());
-      const double merit = Merit(z_trial_.data(), s_trial_.data(), g_trial_.data(), mu, nu);
-      if (std::isfinite(merit) && merit <= merit0 + kArmijo * alpha * std::min(0.0, descent)) {
+    for (bool first = true; alpha >= alpha_min; alpha *= 0.5, first = false) {
+      const auto [theta_t, phi_t] = try_point(alpha);
+      if (acceptable_point(theta_t, phi_t, alpha)) {
         accepted = true;
         break;
       }
+      if (!first || theta_t < theta) continue;
+      // Second-order corrections of the full step against the Maratos
+      // effect: the same matrix, with c_soc = alpha c(x) + c(x_trial) in
+      // the rhs, while each one cuts theta by kSocKappa.
+      Residuals(g_trial_, s_trial_, &c_soc_);
+      c_soc_ += alpha * c_;
+      double theta_before = theta_t;
+      for (int p = 0; p < kMaxSoc && !accepted; ++p) {
+        ComputeStep(mu, c_soc_);
+        double alpha_soc, unused;
+        DualSteps(mu, tau, &alpha_soc, &unused);
+        const auto [theta_s, phi_s] = try_point(alpha_soc);
+        if (acceptable_point(theta_s, phi_s, alpha)) {
+          accepted = true;
+          alpha = alpha_soc;
+        } else if (theta_s > kSocKappa * theta_before) {
+          break;
+        } else {
+          theta_before = theta_s;
+          Residuals(g_trial_, s_trial_, &c_trial_);
+          c_soc_ = alpha_soc * c_soc_ + c_trial_;
+        }
+      }
+      if (accepted) break;
+      ComputeStep(mu, c_);  // back to the Newton step for the backtracking
     }
     if (!accepted) return acceptable ? SolveStatus::kAcceptable : SolveStatus::kNumericalFailure;
-
-    z_.swap(z_trial_);
-    s_.swap(s_trial_);
-    g_.swap(g_trial_);
+    if (!phi_type) filter_.emplace_back((1.0 - kGammaTheta) * theta, phi - kGammaPhi * theta);
+    DualSteps(mu, tau, &alpha_p, &alpha_d);
+    z_ = z_trial_;
+    s_ = s_trial_;
+    g_ = g_trial_;
     lambda_ += alpha * step_.tail(m_);
     zl_ += alpha_d * dzl_;
     zu_ += alpha_d * dzu_;

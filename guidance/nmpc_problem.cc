@@ -125,7 +125,8 @@ LocalHess DefectHessian(const Midpoint& m, const State& lambda, double h) {
   const unicycle::KnotMatrix hc = unicycle::WeightedDynamicsHessian(m.zc, lambda);
   const auto r_theta = m.dzc.row(unicycle::kTheta);
   const auto r_v = m.dzc.row(unicycle::kV);
-  const double h_tt = hc(unicycle::kTheta, unicycle::kTheta), h_tv = hc(unicycle::kTheta, unicycle::kV);
+  const double h_tt = hc(unicycle::kTheta, unicycle::kTheta),
+               h_tv = hc(unicycle::kTheta, unicycle::kV);
   out.noalias() += 4.0 * h_tt * r_theta.transpose() * r_theta;
   out.noalias() += 4.0 * h_tv * (r_theta.transpose() * r_v + r_v.transpose() * r_theta);
   out += 4.0 * MidpointCurvature(m, nu, h);

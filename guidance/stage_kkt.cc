@@ -55,7 +55,8 @@ StageKkt::StageKkt(const NmpcProblem& problem)
   }
   const auto& hr = problem.hessian_rows();
   const auto& hc = problem.hessian_cols();
-  for (size_t t = 0; t < hr.size(); ++t) hessian_to_.push_back(Entry(position_[hr[t]], position_[hc[t]]));
+  for (size_t t = 0; t < hr.size(); ++t)
+    hessian_to_.push_back(Entry(position_[hr[t]], position_[hc[t]]));
   const auto& jr = problem.jacobian_rows();
   const auto& jc = problem.jacobian_cols();
   for (size_t t = 0; t < jr.size(); ++t) {
