@@ -237,7 +237,8 @@ void RunMpcBench(const MpcBenchOptions& o) {
     const auto ipopt_solver = MakeBenchSolver(engine::SolverKind::kIpopt, o.ipopt);
     const Replay ipopt = ReplayRecorded(*ipopt_solver, config.nmpc, recorded, false);
     double max_control_diff = 0.0, max_objective_rel_diff = 0.0;
-    int compared = 0;  // steps at which both are usable
+    int compared = 0;      // steps at which both are usable
+    int disagreements = 0;  // of those, steps beyond the test's 1e-3 control or 1e-4 cost
     for (size_t i = 0; i < recorded.size(); ++i) {
       if (!guidance::IsUsable(structured.statuses[i]) || !guidance::IsUsable(ipopt.statuses[i])) {
         continue;
@@ -248,9 +249,18 @@ void RunMpcBench(const MpcBenchOptions& o) {
           (structured.first_controls[i] - ipopt.first_controls[i]).lpNorm<Eigen::Infinity>());
       // Relative to Ipopt's objective (which is positive in practice).
       const double f = ipopt.objectives[i];
-      max_objective_rel_diff =
-          std::max(max_objective_rel_diff,
-                   std::abs(structured.objectives[i] - f) / std::max(std::abs(f), 1e-12));
+      const double cost_diff = std::abs(structured.objectives[i] - f) / std::max(std::abs(f), 1e-12);
+      const double control_diff =
+          (structured.first_controls[i] - ipopt.first_controls[i]).lpNorm<Eigen::Infinity>();
+      max_objective_rel_diff = std::max(max_objective_rel_diff, cost_diff);
+      if (control_diff > 1e-3 || cost_diff > 1e-4) {
+        ++disagreements;
+        std::fprintf(stderr,
+                     "bench mpc: solve %zu (%s start) disagrees: cost %.6g vs ipopt %.6g, first "
+                     "control differs by %.3g\n",
+                     i, recorded[i].start.has_duals ? "warm" : "cold", structured.objectives[i], f,
+                     control_diff);
+      }
     }
     const double structured_median = engine::Median(structured.ms);
     out["structured"] = ReplayFigures(structured);
@@ -261,6 +271,7 @@ void RunMpcBench(const MpcBenchOptions& o) {
     out["compared"] = compared;
     out["max_control_diff"] = max_control_diff;
     out["max_objective_rel_diff"] = max_objective_rel_diff;
+    out["disagreements"] = disagreements;
   }
   std::cout << out.dump() << std::endl;
 }

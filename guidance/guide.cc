@@ -32,7 +32,32 @@ int SwitchStep(const NmpcProblem& problem, const NmpcInput& input, const double*
   return (input.goal - input.initial.head<2>()).norm() <= reach ? problem.steps() : s;
 }
 
+// Where the agent would come to rest braking straight ahead at full
+// deceleration.
+Eigen::Vector2d RestPoint(const UnicycleBounds& b, const unicycle::State& w) {
+  const double v = std::max(0.0, w[unicycle::kV]);
+  const double stop = b.a_max > 0.0 ? v * v / (2.0 * b.a_max) : 0.0;
+  const double theta = w[unicycle::kTheta];
+  return w.head<2>() + stop * Eigen::Vector2d(std::cos(theta), std::sin(theta));
+}
+
 }  // namespace
+
+const NmpcInput& Guide::SetProblem(const NmpcInput& input) {
+  const int s = SwitchStep(problem_, input, start_.z.data());
+  // At s = 1 only knot 0 and the first midpoint are held in the current
+  // ellipse. Once the agent is inside the next one too, that first stretch
+  // may still leave the current ellipse (the agent at its edge, flying on
+  // into the next): the switch is complete, and the next ellipse holds it all.
+  if (s == 1 && input.next.Level(input.initial.head<2>()) < 1.0) {
+    switched_ = input;
+    switched_.current = input.next;
+    problem_.SetInput(switched_, problem_.steps() + 1);
+    return switched_;
+  }
+  problem_.SetInput(input, s);
+  return input;
+}
 
 Guide::Guide(const NmpcParams& params, std::unique_ptr<NmpcSolver> solver,
              std::unique_ptr<NmpcSolver> fallback)
@@ -59,19 +84,24 @@ const GuideCommand& Guide::Step(const NmpcInput& given, double since_last_s) {
     ++stats_.invalid_inputs;
     command_.status = SolveStatus::kInvalidInput;
   } else {
-    // An agent outside its current ellipse (it flew a fallback plan across
-    // an ellipse switch) has no feasible plan: the first stretch of the
-    // horizon must lie in that ellipse. It is grown about its centre until
-    // it holds the agent (at level 0.99), for this solve only; the knots from the
-    // switch step on are held in the next ellipse as given, which leads the
-    // agent back into the map's free space.
+    // An agent that cannot stop inside its current ellipse (it flew a
+    // fallback plan across an ellipse switch, or it is at the edge moving
+    // out) has no feasible plan: the first stretch of the horizon must lie
+    // in that ellipse. The ellipse is grown about its centre until it holds
+    // the agent and the point where it would stop braking straight ahead (at
+    // levels 0.99 and 0.9: room to brake a little short of full), for this
+    // solve only; the knots from the switch step on
+    // are held in the next ellipse as given, which leads the agent back into
+    // the map's free space.
     const double level = given.current.Level(given.initial.head<2>());
-    if (level > 1.0) {
-      regrown_ = given;
-      regrown_.current.shape *= kRegrowLevel / level;
+    const double rest = given.current.Level(RestPoint(problem_.params().bounds, given.initial));
+    const bool regrow = level > 1.0 || rest > 1.0;
+    if (regrow) {
+      adjusted_ = given;
+      adjusted_.current.shape /= std::max(level / kRegrowLevel, rest / kRestLevel);
       ++stats_.regrown;
     }
-    const NmpcInput& input = level > 1.0 ? regrown_ : given;
+    const NmpcInput& input = regrow ? adjusted_ : given;
     if (has_plan_ && warm_start_) {
       ShiftIterate(problem_, results_[plan_].iterate, plan_age_s_, input.initial, &start_);
       // Multipliers belong to one ellipse assignment and one viewpoint rule;
@@ -84,7 +114,7 @@ const GuideCommand& Guide::Step(const NmpcInput& given, double since_last_s) {
     } else {
       ColdStart(problem_, input.initial, &start_);
     }
-    problem_.SetInput(input, SwitchStep(problem_, input, start_.z.data()));
+    const NmpcInput& posed = SetProblem(input);
     SolveResult& result = results_[slot];
     solver_->Solve(problem_, start_, &result);
     ++stats_.solves;
@@ -108,8 +138,8 @@ const GuideCommand& Guide::Step(const NmpcInput& given, double since_last_s) {
       // turned, sight was regained) can stall the solver where a cold start
       // converges. It did not fire in the benchmark (README). It is left to
       // the fallback backend when there is one: the primary failed here.
-      ColdStart(problem_, input.initial, &start_);
-      problem_.SetInput(input, SwitchStep(problem_, input, start_.z.data()));
+      ColdStart(problem_, posed.initial, &start_);
+      SetProblem(posed);
       solve_again(fallback_ ? *fallback_ : *solver_);
       ++stats_.cold_retries;
     }

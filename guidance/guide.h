@@ -33,7 +33,7 @@ struct GuideStats {
   int fallbacks = 0;  // periods not flown on a fresh plan (kFallbackPlan + kBrake)
   int brakes = 0;
   int invalid_inputs = 0;
-  int regrown = 0;  // solves with the current ellipse grown to hold the agent (Step)
+  int regrown = 0;  // solves with the current ellipse grown to hold the agent and its stop (Step)
 };
 
 class Guide {
@@ -70,10 +70,16 @@ class Guide {
 
  private:
   void Brake(const unicycle::State& state);
+  // Sets the problem for `input` and start_ (the switch step and, at the
+  // end of a switch, the next ellipse for both); returns the input posed.
+  const NmpcInput& SetProblem(const NmpcInput& input);
 
-  static constexpr double kRegrowLevel = 0.99;  // the agent's level in a grown ellipse
+  // Levels in a grown ellipse (Step): of the agent, and of where it would
+  // stop braking straight ahead.
+  static constexpr double kRegrowLevel = 0.99;
+  static constexpr double kRestLevel = 0.9;
   NmpcProblem problem_;
-  NmpcInput regrown_;
+  NmpcInput adjusted_, switched_;  // inputs as posed (see Step and SetProblem)
   std::unique_ptr<NmpcSolver> solver_;
   std::unique_ptr<NmpcSolver> fallback_;  // may be null
   SolveResult results_[2];                // the plan flown and the one being solved

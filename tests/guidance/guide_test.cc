@@ -115,21 +115,25 @@ TEST(GuideTest, FreshPlanIsFlownAndItsFirstOrderHoldIsTheControl) {
 
 TEST(GuideTest, AnAgentOutsideItsEllipseGetsItGrownForTheSolve) {
   // The agent at (2, 0) is 20 % outside the current ellipse (it drifted on a
-  // fallback plan); the next ellipse holds it and leads on.
+  // fallback plan) and outside the next one, which leads on from their
+  // overlap. (An agent inside the next ellipse is held in that one instead:
+  // AtSwitchStepOneAnAgentInsideTheNextEllipseIsHeldInIt.)
   NmpcInput in = LeadInput();
   in.current = EllipseFromAxes({0.0, 0.0}, 2.0 / std::sqrt(1.2), 1.0);
-  in.next = EllipseFromAxes({6.0, 0.0}, 5.0, 1.5);
+  in.next = EllipseFromAxes({0.0, 2.5}, 3.0, 2.0);  // overlaps it, but not at the agent
+  in.goal = {0.0, 3.0};
+  ASSERT_GT(in.next.Level(in.initial.head<2>()), 1.0);
   ASSERT_NEAR(in.current.Level(in.initial.head<2>()), 1.2, 1e-12);
   Guide guide(NmpcParams{}, MakeTestSolver());
   const GuideCommand& cmd = guide.Step(in, 0.1);
   EXPECT_EQ(cmd.status, SolveStatus::kSuccess) << ToString(cmd.status);
   EXPECT_EQ(cmd.source, CommandSource::kPlan);
   EXPECT_EQ(guide.stats().regrown, 1);
-  // The grown ellipse is the one solved: the agent at level 0.99 in it, same
-  // centre; the given one is untouched.
+  // The grown ellipse is the one solved, about the same centre; the agent,
+  // at rest, is its own stopping point, at level 0.9 in it.
   const Ellipse& solved = guide.problem().input().current;
   EXPECT_EQ(solved.center, in.current.center);
-  EXPECT_NEAR(solved.Level(in.initial.head<2>()), 0.99, 1e-12);
+  EXPECT_NEAR(solved.Level(in.initial.head<2>()), 0.9, 1e-12);
   // The knots from the switch step on are in the next ellipse as given.
   const SolveResult& plan = *guide.plan();
   for (int k = guide.problem().switch_step(); k < plan.states.cols(); ++k) {
@@ -140,6 +144,59 @@ TEST(GuideTest, AnAgentOutsideItsEllipseGetsItGrownForTheSolve) {
   guide.Step(in, 0.1);
   EXPECT_EQ(guide.stats().regrown, 1);
   EXPECT_EQ(guide.problem().input().current.shape, in.current.shape);
+}
+
+TEST(GuideTest, AnAgentThatCannotStopInsideItsEllipseGetsItGrownToItsStop) {
+  // Inside, at level 0.98 on the long axis, flying outward at 1.2 m/s: it
+  // needs 0.48 m to stop at a_max = 1.5 m/s^2 and has about 2 cm, so no plan
+  // keeps it in the ellipse as given (the bench corridor's infeasible solves).
+  NmpcInput in = LeadInput();
+  in.current = EllipseFromAxes({0.0, 0.0}, 2.0 / std::sqrt(0.98), 1.0);
+  in.next = EllipseFromAxes({0.0, 2.5}, 3.0, 2.0);  // to the side: no help there
+  in.goal = {0.0, 3.0};
+  in.initial[unicycle::kV] = 1.2;
+  ASSERT_LT(in.current.Level(in.initial.head<2>()), 1.0);
+  const Eigen::Vector2d rest = in.initial.head<2>() + Eigen::Vector2d(0.48, 0.0);
+  Guide guide(NmpcParams{}, MakeTestSolver());
+  const GuideCommand& cmd = guide.Step(in, 0.1);
+  EXPECT_TRUE(IsUsable(cmd.status)) << ToString(cmd.status);
+  EXPECT_EQ(guide.stats().regrown, 1);
+  EXPECT_NEAR(guide.problem().input().current.Level(rest), 0.9, 1e-9);
+  // As given, the same problem has no solution.
+  NmpcProblem problem{NmpcParams{}};
+  problem.SetInput(in, problem.steps() + 1);
+  Iterate start;
+  start.Resize(problem);
+  ColdStart(problem, in.initial, &start);
+  SolveResult r;
+  r.Resize(problem);
+  MakeTestSolver()->Solve(problem, start, &r);
+  EXPECT_FALSE(IsUsable(r.status)) << ToString(r.status);
+}
+
+TEST(GuideTest, AtSwitchStepOneAnAgentInsideTheNextEllipseIsHeldInIt) {
+  // The agent is at the current ellipse's edge (level 0.999), inside the
+  // next one, and flies on into it at 0.8 m/s: its first midpoint leaves the
+  // current ellipse, so holding it there (s = 1) has no solution. The switch
+  // is complete: the next ellipse holds the whole horizon.
+  NmpcInput in = LeadInput();
+  in.current = EllipseFromAxes({0.0, 0.0}, 2.0 / std::sqrt(0.999), 1.0);
+  in.next = EllipseFromAxes({5.0, 0.0}, 4.0, 1.5);
+  in.initial[unicycle::kV] = 0.3;  // stops inside the current one: not grown
+  in.goal = {6.0, 0.0};
+  ASSERT_LT(in.next.Level(in.initial.head<2>()), 1.0);
+  Guide guide(NmpcParams{}, MakeTestSolver());
+  // A warm start with knot 1 in the next ellipse puts the switch at 1.
+  guide.Step(in, 0.1);
+  ASSERT_TRUE(guide.plan() != nullptr);
+  in.initial[unicycle::kV] = 0.8;
+  const GuideCommand& cmd = guide.Step(in, 0.0);
+  EXPECT_TRUE(IsUsable(cmd.status)) << ToString(cmd.status);
+  EXPECT_EQ(guide.problem().input().current.center, in.next.center);
+  EXPECT_EQ(guide.problem().switch_step(), guide.problem().steps() + 1);
+  for (int k = 0; k < guide.plan()->states.cols(); ++k) {
+    EXPECT_LE(in.next.Level(guide.plan()->states.col(k).head<2>()), 1.0 + 1e-6) << k;
+  }
 }
 
 TEST(GuideTest, FailedSolveFallsBackOnThePreviousPlanThenBrakes) {
@@ -465,6 +522,12 @@ TEST(GuideTest, LeadsTheHumanTheWholeWayAlongALongCorridor) {
     if (expected_switch > p.steps() && input.next.Contains(input.goal) &&
         (input.goal - uav.head<2>()).norm() <= 5.0) {
       expected_switch = p.steps();
+    }
+    // ...and at 1 with the agent inside the next ellipse, none: the next
+    // ellipse is then the current one too.
+    if (expected_switch == 1 && input.next.Level(uav.head<2>()) < 1.0) {
+      expected_switch = p.steps() + 1;
+      EXPECT_EQ(p.input().current.center, input.next.center) << "step " << steps;
     }
     EXPECT_EQ(p.switch_step(), expected_switch) << "step " << steps;
     if (p.switch_step() > 1 && p.switch_step() <= p.steps()) ++switches;
