@@ -72,15 +72,12 @@ Midpoint MakeMidpoint(const Knot& z0, const Knot& z1, double h) {
   Midpoint m;
   m.z0 = z0;
   m.z1 = z1;
-  m.f0 = unicycle::Dynamics(z0);
-  m.f1 = unicycle::Dynamics(z1);
-  m.j0 = unicycle::DynamicsJacobian(z0);
-  m.j1 = unicycle::DynamicsJacobian(z1);
+  unicycle::DynamicsWithJacobian(z0, &m.f0, &m.j0);
+  unicycle::DynamicsWithJacobian(z1, &m.f1, &m.j1);
   // Cubic state: w_c = (w0 + w1) / 2 + h / 8 (f0 - f1); linear control.
   m.zc.head<kNx>() = 0.5 * (z0.head<kNx>() + z1.head<kNx>()) + h / 8.0 * (m.f0 - m.f1);
   m.zc.tail<kNu>() = 0.5 * (z0.tail<kNu>() + z1.tail<kNu>());
-  m.fc = unicycle::Dynamics(m.zc);
-  m.jc = unicycle::DynamicsJacobian(m.zc);
+  unicycle::DynamicsWithJacobian(m.zc, &m.fc, &m.jc);
   m.dzc.setZero();
   m.dzc.block<kNz, kNz>(0, 0).diagonal().setConstant(0.5);
   m.dzc.block<kNz, kNz>(0, kNz).diagonal().setConstant(0.5);

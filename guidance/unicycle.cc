@@ -4,15 +4,16 @@
 
 namespace evacsim::guidance::unicycle {
 
-State Dynamics(const Knot& z) {
+namespace {
+
+State DynamicsOf(const Knot& z, double c, double s) {
   State f;
-  f << z[kV] * std::cos(z[kTheta]), z[kV] * std::sin(z[kTheta]), z[kOmega], z[kNx + kA],
-      z[kNx + kAlpha];
+  f << z[kV] * c, z[kV] * s, z[kOmega], z[kNx + kA], z[kNx + kAlpha];
   return f;
 }
 
-Jacobian DynamicsJacobian(const Knot& z) {
-  const double c = std::cos(z[kTheta]), s = std::sin(z[kTheta]), v = z[kV];
+Jacobian JacobianOf(const Knot& z, double c, double s) {
+  const double v = z[kV];
   Jacobian j = Jacobian::Zero();
   j(kX, kTheta) = -v * s;
   j(kX, kV) = c;
@@ -22,6 +23,22 @@ Jacobian DynamicsJacobian(const Knot& z) {
   j(kV, kNx + kA) = 1.0;
   j(kOmega, kNx + kAlpha) = 1.0;
   return j;
+}
+
+}  // namespace
+
+State Dynamics(const Knot& z) {
+  return DynamicsOf(z, std::cos(z[kTheta]), std::sin(z[kTheta]));
+}
+
+Jacobian DynamicsJacobian(const Knot& z) {
+  return JacobianOf(z, std::cos(z[kTheta]), std::sin(z[kTheta]));
+}
+
+void DynamicsWithJacobian(const Knot& z, State* f, Jacobian* j) {
+  const double c = std::cos(z[kTheta]), s = std::sin(z[kTheta]);
+  *f = DynamicsOf(z, c, s);
+  *j = JacobianOf(z, c, s);
 }
 
 KnotMatrix WeightedDynamicsHessian(const Knot& z, const State& mu) {

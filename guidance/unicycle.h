@@ -22,6 +22,9 @@ using KnotMatrix = Eigen::Matrix<double, kNz, kNz>;
 State Dynamics(const Knot& z);
 // d f / d [w; u].
 Jacobian DynamicsJacobian(const Knot& z);
+// Both, with one sine and cosine (the collocation evaluates them together at
+// every knot and midpoint).
+void DynamicsWithJacobian(const Knot& z, State* f, Jacobian* j);
 // sum_i mu_i * d^2 f_i / d[w; u]^2. Only the (theta, v) block is non-zero.
 KnotMatrix WeightedDynamicsHessian(const Knot& z, const State& mu);
 
