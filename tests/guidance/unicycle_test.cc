@@ -55,6 +55,18 @@ TEST(UnicycleTest, JacobianMatchesFiniteDifferences) {
   }
 }
 
+TEST(UnicycleTest, DynamicsWithJacobianIsBothOfThem) {
+  std::mt19937 rng(5);
+  for (int i = 0; i < 20; ++i) {
+    const Knot z = RandomKnot(rng);
+    State f;
+    Jacobian j;
+    DynamicsWithJacobian(z, &f, &j);
+    EXPECT_EQ(f, Dynamics(z));
+    EXPECT_EQ(j, DynamicsJacobian(z));
+  }
+}
+
 TEST(UnicycleTest, WeightedHessianMatchesFiniteDifferencesOfTheJacobian) {
   std::mt19937 rng(2);
   std::uniform_real_distribution<double> mu_dist(-3.0, 3.0);
