@@ -1,5 +1,7 @@
 #include "guidance/block_tridiagonal_ldlt.h"
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -39,6 +41,14 @@ bool BlockTridiagonalLdlt::Factor(double pivot_tolerance) {
   inertia_ = {};
   for (int k = blocks() - 1; k >= 0; --k) {
     work_ = diagonal_[k];
+    // The size of each row before the subtraction, so that a complement
+    // that cancels to rounding is found singular (BunchKaufman::Factor).
+    const int n = sizes_[k];
+    for (int i = 0; i < n; ++i) {
+      double m = 0.0;
+      for (int j = 0; j < n; ++j) m = std::max(m, std::abs(i >= j ? work_(i, j) : work_(j, i)));
+      row_scale_[i] = m;
+    }
     if (k + 1 < blocks()) {
       // S_k -= B' S^-1 B = Y' D^-1 Y with Y = L^-1 P B (S = S_{k+1}, B =
       // B_{k+1}), on the last w rows and columns, the ones B couples.
@@ -46,10 +56,14 @@ bool BlockTridiagonalLdlt::Factor(double pivot_tolerance) {
       half_ = lower_[k + 1].rightCols(w);
       schur_[k + 1].ForwardSolve(&half_);
       schur_[k + 1].DiagonalSolve(half_, &scaled_);
-      work_.bottomRightCorner(w, w).triangularView<Eigen::Lower>() -=
-          half_.transpose().lazyProduct(scaled_);
+      update_.noalias() = half_.transpose().lazyProduct(scaled_);
+      for (int i = 0; i < w; ++i) {
+        row_scale_[n - w + i] =
+            std::max(row_scale_[n - w + i], update_.row(i).cwiseAbs().maxCoeff());
+      }
+      work_.bottomRightCorner(w, w).triangularView<Eigen::Lower>() -= update_;
     }
-    const bool ok = schur_[k].Factor(work_, pivot_tolerance);
+    const bool ok = schur_[k].Factor(work_, pivot_tolerance, row_scale_.data());
     inertia_.positive += schur_[k].inertia().positive;
     inertia_.negative += schur_[k].inertia().negative;
     inertia_.zero += schur_[k].inertia().zero;

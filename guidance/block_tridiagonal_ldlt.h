@@ -9,6 +9,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <vector>
 
 #include "guidance/bunch_kaufman.h"
@@ -47,7 +48,8 @@ class BlockTridiagonalLdlt {
   std::vector<Block> diagonal_, lower_;
   std::vector<BunchKaufman> schur_;  // S_k = A_kk - B_{k+1}' S_{k+1}^-1 B_{k+1}
   std::vector<int> coupled_;         // B_k's columns past its leading zero ones, k >= 1
-  Block work_, half_, scaled_;
+  Block work_, half_, scaled_, update_;
+  std::array<double, BunchKaufman::kMaxSize> row_scale_{};
   Inertia inertia_;
 };
 

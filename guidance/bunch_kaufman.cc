@@ -13,7 +13,7 @@ constexpr int kLd = BunchKaufman::kMaxSize;
 
 }  // namespace
 
-bool BunchKaufman::Factor(const Matrix& a, double pivot_tolerance) {
+bool BunchKaufman::Factor(const Matrix& a, double pivot_tolerance, const double* row_scale) {
   n_ = int(a.rows());
   inertia_ = {};
   double* w = w_.data();
@@ -31,6 +31,7 @@ bool BunchKaufman::Factor(const Matrix& a, double pivot_tolerance) {
     perm_[i] = i;
     double m = 0.0;
     for (int j = 0; j < n_; ++j) m = std::max(m, std::abs(at(i, j)));
+    if (row_scale != nullptr) m = std::max(m, row_scale[i]);
     scale[i] = pivot_tolerance * std::max(m, 1e-300);
   }
 

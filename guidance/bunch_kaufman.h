@@ -24,9 +24,12 @@ class BunchKaufman {
 
   // Factors the symmetric matrix whose lower triangle `a` holds. A pivot
   // (1x1, or the determinant of a 2x2 one) at or below pivot_tolerance times
-  // the largest entry of `a` counts as zero: the factor is then unusable and
-  // Factor returns false. Does not allocate.
-  bool Factor(const Matrix& a, double pivot_tolerance = 1e-13);
+  // the size of its row counts as zero: the factor is then unusable and
+  // Factor returns false. A row's size is its largest entry in `a`, or
+  // row_scale[i] when given: a Schur complement whose entries cancelled to
+  // rounding must be judged against what was subtracted, not against the
+  // noise left. Does not allocate.
+  bool Factor(const Matrix& a, double pivot_tolerance = 1e-13, const double* row_scale = nullptr);
   int size() const { return n_; }
   const Inertia& inertia() const { return inertia_; }
 
@@ -45,7 +48,7 @@ class BunchKaufman {
   // a fixed array: at this size Eigen's dynamic-size kernels cost more in
   // set-up than in arithmetic.
   std::array<double, kMaxSize * kMaxSize> w_{};
-  std::array<int, kMaxSize> perm_{};       // position i holds original row perm_[i]
+  std::array<int, kMaxSize> perm_{};           // position i holds original row perm_[i]
   std::array<std::int8_t, kMaxSize> pivot_{};  // 1: 1x1 at i; 2: 2x2 at i, i + 1; 0: its second
   Inertia inertia_;
 };

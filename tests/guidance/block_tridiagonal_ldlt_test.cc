@@ -373,8 +373,8 @@ TEST(BlockTridiagonalLdltTest, SingularMatricesFailToFactor) {
   };
   // Numerically singular draws are asked to fail only where the Schur
   // complement that breaks down is singular against its own entries (the
-  // contract of BunchKaufman::Factor): where it is so only against the
-  // entries it was computed from, see DISABLED_CancelledSchurComplement...
+  // contract of BunchKaufman::Factor); the cancelled case is
+  // CancelledSchurComplementFailsToFactor.
   auto singular_enough = [&](const Banded& b) {
     if (SchurSingularity(b) < 1e-12) return true;
     ++skipped;
@@ -438,22 +438,18 @@ TEST(BlockTridiagonalLdltTest, SingularMatricesFailToFactor) {
   EXPECT_LT(skipped, 20);
 }
 
-// BUG (disabled until fixed): a Schur complement that cancels to rounding
-// error is taken for a sound one. BunchKaufman::Factor measures a pivot
-// against the largest entry of its own row in the matrix it is given; here
-// that is S_k = A(k, k) - B' S^-1 B after the cancellation, so every entry
-// of S_k is rounding noise, the noise passes for pivots of the size of their
-// rows, Factor returns true, the inertia counts the signs of the noise, and
-// Solve returns ~1e18. The same 2 x 2 matrix factored by BunchKaufman as one
-// block is rejected (its pivot is compared to the 0.1 and 3 of its rows).
-// A 1 x 1 block can never be rejected unless it is exactly zero.
-TEST(BlockTridiagonalLdltTest, DISABLED_CancelledSchurComplementFailsToFactor) {
+// A Schur complement that cancels to rounding is singular, though its
+// entries (all noise) look like sound pivots against their own rows: the
+// pivots are judged against the rows before the subtraction
+// (BunchKaufman::Factor's row_scale), as one block holding the whole 2 x 2
+// matrix judges them against its 0.1 and 3.
+TEST(BlockTridiagonalLdltTest, CancelledSchurComplementFailsToFactor) {
   // [0.01 / 3, 0.1; 0.1, 3]: singular to rounding (3 a00 - 0.1^2 evaluates to 0).
   const double a00 = 0.1 * 0.1 / 3.0;
   BunchKaufman whole;
   BunchKaufman::Matrix m(2, 2);
   m << a00, 0.0, 0.1, 3.0;
-  EXPECT_FALSE(whole.Factor(m));  // passes: one block sees the scale of the rows
+  EXPECT_FALSE(whole.Factor(m));  // one block sees the scale of the rows
   BlockTridiagonalLdlt ldlt({1, 1});
   ldlt.diagonal(0)(0, 0) = a00;
   ldlt.lower(1)(0, 0) = 0.1;
