@@ -12,8 +12,9 @@ enum class SolverKind {
 };
 
 // The default of guidance.solver, of --solver and of bench mpc --solver: one
-// constant, so that the backend a run uses unasked changes in one place.
-inline constexpr SolverKind kDefaultSolver = SolverKind::kIpopt;
+// constant, so that the backend a run uses unasked changes in one place. The
+// structured backend passed every test and benchmark target of issue 5.
+inline constexpr SolverKind kDefaultSolver = SolverKind::kStructured;
 
 inline const char* ToString(SolverKind kind) {
   switch (kind) {
