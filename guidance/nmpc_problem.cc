@@ -86,13 +86,6 @@ Midpoint MakeMidpoint(const Knot& z0, const Knot& z1, double h) {
   return m;
 }
 
-// sum_j nu_j * d^2 (w_c)_j / d[z0; z1]^2 for nu over the midpoint state.
-LocalHess MidpointCurvature(const Midpoint& m, const State& nu, double h) {
-  LocalHess out = LocalHess::Zero();
-  out.block<kNz, kNz>(0, 0) = h / 8.0 * unicycle::WeightedDynamicsHessian(m.z0, nu);
-  out.block<kNz, kNz>(kNz, kNz) = -h / 8.0 * unicycle::WeightedDynamicsHessian(m.z1, nu);
-  return out;
-}
 
 // Defect  w1 - w0 - h/6 (f0 + 4 f_c + f1): the midpoint collocation condition
 // dw/dt(t_c) = f(w_c, u_c) of the cubic, multiplied by 2h/3 so that it is in
@@ -111,36 +104,46 @@ LocalJac DefectJacobian(const Midpoint& m, double h) {
   return d;
 }
 
-LocalHess DefectHessian(const Midpoint& m, const State& lambda, double h) {
-  LocalHess out = LocalHess::Zero();
-  out.block<kNz, kNz>(0, 0) = unicycle::WeightedDynamicsHessian(m.z0, lambda);
-  out.block<kNz, kNz>(kNz, kNz) = unicycle::WeightedDynamicsHessian(m.z1, lambda);
-  const State nu = m.jc.leftCols<kNx>().transpose() * lambda;
-  // dzc' H_c dzc, with H_c non-zero only in (theta, theta) and (theta, v)
-  // (WeightedDynamicsHessian): three outer products instead of two dense
-  // 14 x 7 x 14 products.
-  const unicycle::KnotMatrix hc = unicycle::WeightedDynamicsHessian(m.zc, lambda);
-  const auto r_theta = m.dzc.row(unicycle::kTheta);
-  const auto r_v = m.dzc.row(unicycle::kV);
-  const double h_tt = hc(unicycle::kTheta, unicycle::kTheta),
-               h_tv = hc(unicycle::kTheta, unicycle::kV);
-  out.noalias() += 4.0 * h_tt * r_theta.transpose() * r_theta;
-  out.noalias() += 4.0 * h_tv * (r_theta.transpose() * r_v + r_v.transpose() * r_theta);
-  out += 4.0 * MidpointCurvature(m, nu, h);
-  return -h / 6.0 * out;
-}
-
 LocalRow MidpointEllipseJacobian(const Midpoint& m, const Ellipse& e) {
   const Eigen::Vector2d grad = 2.0 * e.shape * (m.zc.head<2>() - e.center);
   return grad.transpose() * m.dzc.topRows<2>();
 }
 
-LocalHess MidpointEllipseHessian(const Midpoint& m, const Ellipse& e, double h) {
-  const Eigen::Vector2d grad = 2.0 * e.shape * (m.zc.head<2>() - e.center);
-  State nu = State::Zero();
-  nu.head<2>() = grad;
-  const auto r = m.dzc.topRows<2>();
-  return r.transpose().lazyProduct((2.0 * e.shape) * r) + MidpointCurvature(m, nu, h);
+// The Hessian of one interval's share of the Lagrangian: the defect rows
+// with multipliers lambda and the midpoint ellipse row with mu,
+//   lambda' d^2 Defect + mu d^2 q(p_c).
+// The midpoint state w_c = (w0 + w1)/2 + h/8 (f0 - f1) has curvature only
+// through f0 and f1, and f is non-zero only in (theta, v)
+// (WeightedDynamicsHessian, linear in its weights): the knots' own blocks
+// are each one WeightedDynamicsHessian with the weights summed. What passes
+// through w_c is R' M R over the rows x, y, theta, v of d w_c / d[z0; z1],
+// with M holding the curvature of f(w_c) and of q. Summing first keeps this
+// to one small product per interval.
+LocalHess IntervalHessian(const Midpoint& m, const State& lambda, double mu, const Ellipse& e,
+                          double h) {
+  using unicycle::kTheta;
+  using unicycle::kV;
+  // Defect = w1 - w0 - h/6 (f0 + 4 f_c + f1): f_c's first derivatives
+  // weight the midpoint's curvature (nu), q's gradient the ellipse's.
+  const State nu = m.jc.leftCols<kNx>().transpose() * lambda;
+  State nu_q = State::Zero();
+  nu_q.head<2>() = 2.0 * e.shape * (m.zc.head<2>() - e.center);
+  const State w0 = -h / 6.0 * lambda - h * h / 12.0 * nu + mu * h / 8.0 * nu_q;
+  const State w1 = -h / 6.0 * lambda + h * h / 12.0 * nu - mu * h / 8.0 * nu_q;
+  LocalHess out = LocalHess::Zero();
+  out.block<kNz, kNz>(0, 0) = unicycle::WeightedDynamicsHessian(m.z0, w0);
+  out.block<kNz, kNz>(kNz, kNz) = unicycle::WeightedDynamicsHessian(m.z1, w1);
+  const unicycle::KnotMatrix hc = unicycle::WeightedDynamicsHessian(m.zc, lambda);
+  Eigen::Matrix<double, 4, kNl> r;  // rows x, y, theta, v of d w_c / d[z0; z1]
+  r.topRows<2>() = m.dzc.topRows<2>();
+  r.row(2) = m.dzc.row(kTheta);
+  r.row(3) = m.dzc.row(kV);
+  Eigen::Matrix4d mm = Eigen::Matrix4d::Zero();
+  mm.topLeftCorner<2, 2>() = 2.0 * mu * e.shape;
+  mm(2, 2) = -4.0 * h / 6.0 * hc(kTheta, kTheta);
+  mm(2, 3) = mm(3, 2) = -4.0 * h / 6.0 * hc(kTheta, kV);
+  out.noalias() += r.transpose().lazyProduct(mm * r);
+  return out;
 }
 
 }  // namespace
@@ -393,9 +396,8 @@ void NmpcProblem::HessianValues(const double* z, double obj_factor, const double
   }
   for (int k = 0; k < steps(); ++k) {
     const Midpoint m = MakeMidpoint(KnotAt(z, k), KnotAt(z, k + 1), h_);
-    const LocalHess hl =
-        DefectHessian(m, Eigen::Map<const State>(lambda + kNx * (k + 1)), h_) +
-        lambda[MidpointEllipseRow(k)] * MidpointEllipseHessian(m, ActiveEllipse(k), h_);
+    const LocalHess hl = IntervalHessian(m, Eigen::Map<const State>(lambda + kNx * (k + 1)),
+                                         lambda[MidpointEllipseRow(k)], ActiveEllipse(k), h_);
     const Entry* e = hess_interval_.data() + k * hess_interval_stride_;
     for (int i = 0; i < hess_interval_stride_; ++i) {
       values[e[i].global] += hl(e[i].local_row, e[i].local_col);
