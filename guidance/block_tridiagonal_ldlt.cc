@@ -41,14 +41,10 @@ bool BlockTridiagonalLdlt::Factor(double pivot_tolerance) {
   inertia_ = {};
   for (int k = blocks() - 1; k >= 0; --k) {
     work_ = diagonal_[k];
-    // The size of each row before the subtraction, so that a complement
-    // that cancels to rounding is found singular (BunchKaufman::Factor).
+    // The size of each row of what is subtracted, so that a complement that
+    // cancels to rounding is found singular (BunchKaufman::Factor).
     const int n = sizes_[k];
-    for (int i = 0; i < n; ++i) {
-      double m = 0.0;
-      for (int j = 0; j < n; ++j) m = std::max(m, std::abs(i >= j ? work_(i, j) : work_(j, i)));
-      row_scale_[i] = m;
-    }
+    std::fill_n(row_scale_.begin(), n, 0.0);
     if (k + 1 < blocks()) {
       // S_k -= B' S^-1 B = Y' D^-1 Y with Y = L^-1 P B (S = S_{k+1}, B =
       // B_{k+1}), on the last w rows and columns, the ones B couples.
