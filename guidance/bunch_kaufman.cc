@@ -18,11 +18,12 @@ bool BunchKaufman::Factor(const Matrix& a, double pivot_tolerance, const double*
   inertia_ = {};
   double* w = w_.data();
   auto at = [w](int i, int j) -> double& { return w[i + kLd * j]; };
-  // Kept full (both triangles) so that interchanges are plain row and column
-  // swaps.
+  // Only the lower triangle is kept and updated: half the work of the
+  // trailing updates, with the interchanges done as LAPACK's dsytf2 does.
   for (int j = 0; j < n_; ++j) {
-    for (int i = j; i < n_; ++i) at(i, j) = at(j, i) = a(i, j);
+    for (int i = j; i < n_; ++i) at(i, j) = a(i, j);
   }
+  auto entry = [&at](int i, int j) { return std::abs(i >= j ? at(i, j) : at(j, i)); };
   // A pivot is zero against the size of its own row: the entries span many
   // orders of magnitude (barrier terms of active bounds), so one scale for
   // the whole matrix would call small but sound pivots zero.
@@ -30,10 +31,18 @@ bool BunchKaufman::Factor(const Matrix& a, double pivot_tolerance, const double*
   for (int i = 0; i < n_; ++i) {
     perm_[i] = i;
     double m = 0.0;
-    for (int j = 0; j < n_; ++j) m = std::max(m, std::abs(at(i, j)));
+    for (int j = 0; j < n_; ++j) m = std::max(m, entry(i, j));
     if (row_scale != nullptr) m = std::max(m, row_scale[i]);
     scale[i] = pivot_tolerance * std::max(m, 1e-300);
   }
+  // The symmetric interchange of rows and columns p < q of the trailing
+  // matrix (and of the rows of L computed so far).
+  auto interchange = [&](int p, int q) {
+    std::swap(at(p, p), at(q, q));
+    for (int j = 0; j < p; ++j) std::swap(at(p, j), at(q, j));
+    for (int i = p + 1; i < q; ++i) std::swap(at(i, p), at(q, i));
+    for (int i = q + 1; i < n_; ++i) std::swap(at(i, p), at(i, q));
+  };
 
   int k = 0;
   while (k < n_) {
@@ -47,7 +56,7 @@ bool BunchKaufman::Factor(const Matrix& a, double pivot_tolerance, const double*
     if (akk < kAlpha * colmax) {
       double rowmax = 0.0;
       for (int j = k; j < n_; ++j) {
-        if (j != imax) rowmax = std::max(rowmax, std::abs(at(imax, j)));
+        if (j != imax) rowmax = std::max(rowmax, entry(imax, j));
       }
       if (akk * rowmax >= kAlpha * colmax * colmax) {
         // 1x1 at k after all: the growth of L stays bounded.
@@ -60,8 +69,7 @@ bool BunchKaufman::Factor(const Matrix& a, double pivot_tolerance, const double*
     }
     const int t = k + size - 1;
     if (swap_with != t) {
-      for (int j = 0; j < n_; ++j) std::swap(at(t, j), at(swap_with, j));
-      for (int i = 0; i < n_; ++i) std::swap(at(i, t), at(i, swap_with));
+      interchange(t, swap_with);
       std::swap(perm_[t], perm_[swap_with]);
     }
 
@@ -77,7 +85,7 @@ bool BunchKaufman::Factor(const Matrix& a, double pivot_tolerance, const double*
       for (int j = k + 1; j < n_; ++j) {
         const double f = at(j, k) / d;
         if (f == 0.0) continue;
-        for (int i = k + 1; i < n_; ++i) at(i, j) -= at(i, k) * f;
+        for (int i = j; i < n_; ++i) at(i, j) -= at(i, k) * f;
       }
       for (int i = k + 1; i < n_; ++i) at(i, k) /= d;
       ++k;
@@ -104,7 +112,7 @@ bool BunchKaufman::Factor(const Matrix& a, double pivot_tolerance, const double*
       const double c0 = at(j, k), c1 = at(j, k + 1);
       const double l0 = (c0 * d22 - c1 * d21) / det, l1 = (c1 * d11 - c0 * d21) / det;
       if (l0 == 0.0 && l1 == 0.0) continue;
-      for (int i = k + 2; i < n_; ++i) at(i, j) -= at(i, k) * l0 + at(i, k + 1) * l1;
+      for (int i = j; i < n_; ++i) at(i, j) -= at(i, k) * l0 + at(i, k + 1) * l1;
     }
     for (int i = k + 2; i < n_; ++i) {
       const double c0 = at(i, k), c1 = at(i, k + 1);
