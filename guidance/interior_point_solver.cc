@@ -373,7 +373,9 @@ SolveStatus InteriorPointSolver::Run(const NmpcProblem& problem, const Iterate& 
   for (int iter = 0;; ++iter) {
     result->iterations = iter;
     problem.ObjectiveGradient(z_.data(), grad_.data());
-    problem.JacobianValues(z_.data(), jac_.data());
+    // The Hessian too, though the last iteration does not need it: one pass
+    // over the midpoints is cheaper than two.
+    problem.JacobianAndHessianValues(z_.data(), 1.0, lambda_.data(), jac_.data(), hess_.data());
     if (!grad_.allFinite() || !jac_.allFinite() || !g_.allFinite()) {
       return SolveStatus::kNumericalFailure;
     }
@@ -397,7 +399,6 @@ SolveStatus InteriorPointSolver::Run(const NmpcProblem& problem, const Iterate& 
     }
     if (mu != filter_mu) filter_.clear(), filter_mu = mu;
 
-    problem.HessianValues(z_.data(), 1.0, lambda_.data(), hess_.data());
     if (!hess_.allFinite()) return SolveStatus::kNumericalFailure;
     if (!FactorWithInertiaControl(mu)) {
       return acceptable ? SolveStatus::kAcceptable : SolveStatus::kNumericalFailure;

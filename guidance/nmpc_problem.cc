@@ -86,7 +86,6 @@ Midpoint MakeMidpoint(const Knot& z0, const Knot& z1, double h) {
   return m;
 }
 
-
 // Defect  w1 - w0 - h/6 (f0 + 4 f_c + f1): the midpoint collocation condition
 // dw/dt(t_c) = f(w_c, u_c) of the cubic, multiplied by 2h/3 so that it is in
 // units of the state.
@@ -318,25 +317,6 @@ void NmpcProblem::BuildJacobianPattern() {
   }
 }
 
-void NmpcProblem::JacobianValues(const double* z, double* values) const {
-  std::fill(values, values + kNx, 1.0);
-  const int defect_stride = static_cast<int>(jac_defect_.size());
-  const int midpoint_stride = static_cast<int>(jac_midpoint_.size());
-  for (int k = 0; k < steps(); ++k) {
-    const Midpoint m = MakeMidpoint(KnotAt(z, k), KnotAt(z, k + 1), h_);
-    const LocalJac d = DefectJacobian(m, h_);
-    double* out = values + jac_defect_begin_ + k * defect_stride;
-    for (const Entry& e : jac_defect_) out[e.global] = d(e.local_row, e.local_col);
-    const LocalRow r = MidpointEllipseJacobian(m, ActiveEllipse(k));
-    out = values + jac_midpoint_begin_ + k * midpoint_stride;
-    for (const Entry& e : jac_midpoint_) out[e.global] = r(e.local_col);
-    const Ellipse& ell = ActiveEllipse(k + 1);
-    const Eigen::Vector2d grad = 2.0 * ell.shape * (m.z1.head<2>() - ell.center);
-    values[jac_knot_begin_ + 2 * k] = grad.x();
-    values[jac_knot_begin_ + 2 * k + 1] = grad.y();
-  }
-}
-
 void NmpcProblem::BuildHessianPattern() {
   std::map<std::pair<int, int>, int> index;  // (row, col), row >= col
   hess_rows_.clear();
@@ -376,31 +356,65 @@ void NmpcProblem::BuildHessianPattern() {
   }
 }
 
+void NmpcProblem::JacobianValues(const double* z, double* values) const {
+  Evaluate(z, 0.0, nullptr, values, nullptr);
+}
+
 void NmpcProblem::HessianValues(const double* z, double obj_factor, const double* lambda,
                                 double* values) const {
-  std::fill(values, values + hess_rows_.size(), 0.0);
-  StageCostInput in = StageInput();
-  for (int k = 0; k <= steps(); ++k) {
-    const double g2 = obj_factor * 2.0 * params_.control_weight;
-    values[hess_control_[2 * k]] += g2;
-    values[hess_control_[2 * k + 1]] += g2;
-    if (k == 0) continue;
-    in.t_k = StepWeight(k);
-    const Eigen::Vector2d p = KnotAt(z, k).head<2>();
-    Eigen::Matrix2d hp = obj_factor * StageCost(p, in).hessian;
-    hp += lambda[KnotEllipseRow(k)] * 2.0 * ActiveEllipse(k).shape;
-    const int* idx = &hess_position_[3 * (k - 1)];
-    values[idx[0]] += hp(0, 0);
-    values[idx[1]] += hp(1, 0);
-    values[idx[2]] += hp(1, 1);
+  Evaluate(z, obj_factor, lambda, nullptr, values);
+}
+
+void NmpcProblem::JacobianAndHessianValues(const double* z, double obj_factor, const double* lambda,
+                                           double* jacobian, double* hessian) const {
+  Evaluate(z, obj_factor, lambda, jacobian, hessian);
+}
+
+void NmpcProblem::Evaluate(const double* z, double obj_factor, const double* lambda,
+                           double* jacobian, double* hessian) const {
+  if (jacobian != nullptr) std::fill(jacobian, jacobian + kNx, 1.0);
+  if (hessian != nullptr) {
+    std::fill(hessian, hessian + hess_rows_.size(), 0.0);
+    StageCostInput in = StageInput();
+    for (int k = 0; k <= steps(); ++k) {
+      const double g2 = obj_factor * 2.0 * params_.control_weight;
+      hessian[hess_control_[2 * k]] += g2;
+      hessian[hess_control_[2 * k + 1]] += g2;
+      if (k == 0) continue;
+      in.t_k = StepWeight(k);
+      const Eigen::Vector2d p = KnotAt(z, k).head<2>();
+      Eigen::Matrix2d hp = obj_factor * StageCost(p, in).hessian;
+      hp += lambda[KnotEllipseRow(k)] * 2.0 * ActiveEllipse(k).shape;
+      const int* idx = &hess_position_[3 * (k - 1)];
+      hessian[idx[0]] += hp(0, 0);
+      hessian[idx[1]] += hp(1, 0);
+      hessian[idx[2]] += hp(1, 1);
+    }
   }
+  const int defect_stride = static_cast<int>(jac_defect_.size());
+  const int midpoint_stride = static_cast<int>(jac_midpoint_.size());
   for (int k = 0; k < steps(); ++k) {
+    // One midpoint for both: it is most of the cost of either.
     const Midpoint m = MakeMidpoint(KnotAt(z, k), KnotAt(z, k + 1), h_);
-    const LocalHess hl = IntervalHessian(m, Eigen::Map<const State>(lambda + kNx * (k + 1)),
-                                         lambda[MidpointEllipseRow(k)], ActiveEllipse(k), h_);
-    const Entry* e = hess_interval_.data() + k * hess_interval_stride_;
-    for (int i = 0; i < hess_interval_stride_; ++i) {
-      values[e[i].global] += hl(e[i].local_row, e[i].local_col);
+    if (jacobian != nullptr) {
+      const LocalJac d = DefectJacobian(m, h_);
+      double* out = jacobian + jac_defect_begin_ + k * defect_stride;
+      for (const Entry& e : jac_defect_) out[e.global] = d(e.local_row, e.local_col);
+      const LocalRow r = MidpointEllipseJacobian(m, ActiveEllipse(k));
+      out = jacobian + jac_midpoint_begin_ + k * midpoint_stride;
+      for (const Entry& e : jac_midpoint_) out[e.global] = r(e.local_col);
+      const Ellipse& ell = ActiveEllipse(k + 1);
+      const Eigen::Vector2d grad = 2.0 * ell.shape * (m.z1.head<2>() - ell.center);
+      jacobian[jac_knot_begin_ + 2 * k] = grad.x();
+      jacobian[jac_knot_begin_ + 2 * k + 1] = grad.y();
+    }
+    if (hessian != nullptr) {
+      const LocalHess hl = IntervalHessian(m, Eigen::Map<const State>(lambda + kNx * (k + 1)),
+                                           lambda[MidpointEllipseRow(k)], ActiveEllipse(k), h_);
+      const Entry* e = hess_interval_.data() + k * hess_interval_stride_;
+      for (int i = 0; i < hess_interval_stride_; ++i) {
+        hessian[e[i].global] += hl(e[i].local_row, e[i].local_col);
+      }
     }
   }
 }

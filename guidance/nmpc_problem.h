@@ -109,6 +109,9 @@ class NmpcProblem {
   // obj_factor * Hess(f) + sum_i lambda_i Hess(g_i).
   void HessianValues(const double* z, double obj_factor, const double* lambda,
                      double* values) const;
+  // Both at the same point, for less than the two apart.
+  void JacobianAndHessianValues(const double* z, double obj_factor, const double* lambda,
+                                double* jacobian, double* hessian) const;
 
   // Reads of a primal vector.
   unicycle::State StateAt(const double* z, int k) const;
@@ -122,6 +125,9 @@ class NmpcProblem {
   struct Entry {
     int local_row, local_col, global;
   };
+  // The Jacobian and the Hessian values, either of them left out when null.
+  void Evaluate(const double* z, double obj_factor, const double* lambda, double* jacobian,
+                double* hessian) const;
   void BuildJacobianPattern();
   void BuildHessianPattern();
   double StepWeight(int k) const;     // T_k

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "guidance/stage_cost.h"
+#include "tests/guidance/test_support.h"
 
 namespace evacsim::guidance {
 namespace {
@@ -560,6 +561,24 @@ TEST(NmpcProblemTest, HessianWithZeroObjectiveFactorIsTheConstraintPartOnly) {
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(s.problem.num_constraints());
   EXPECT_TRUE(
       MatricesClose(DenseHessian(s.problem, s.z, 1.0, zero), FdHessian(s.problem, s.z, 1.0, zero)));
+}
+
+TEST(NmpcProblemTest, JacobianAndHessianTogetherAreEachApart) {
+  NmpcProblem p{NmpcParams{}};
+  const NmpcInput in = test_support::GenericInput();
+  p.SetInput(in, 17);
+  std::mt19937 rng(9);
+  std::normal_distribution<double> g(0.0, 1.0);
+  Eigen::VectorXd z(p.num_variables()), lambda(p.num_constraints());
+  for (int i = 0; i < z.size(); ++i) z[i] = g(rng);
+  for (int i = 0; i < lambda.size(); ++i) lambda[i] = g(rng);
+  Eigen::VectorXd jac(p.jacobian_rows().size()), hess(p.hessian_rows().size());
+  Eigen::VectorXd jac_both(jac.size()), hess_both(hess.size());
+  p.JacobianValues(z.data(), jac.data());
+  p.HessianValues(z.data(), 0.7, lambda.data(), hess.data());
+  p.JacobianAndHessianValues(z.data(), 0.7, lambda.data(), jac_both.data(), hess_both.data());
+  EXPECT_EQ(jac, jac_both);
+  EXPECT_EQ(hess, hess_both);
 }
 
 TEST(NmpcProblemTest, DerivativesMatchFiniteDifferencesWithoutASwitch) {
