@@ -100,30 +100,36 @@ struct Replay {
   int failures = 0;
 };
 
-// Solves every recorded problem again with `solver`: from its recorded start,
-// or from a cold start when `cold`.
-Replay ReplayRecorded(guidance::NmpcSolver& solver, const guidance::NmpcParams& params,
-                      const std::vector<Recorded>& recorded, bool cold) {
+// Solves every recorded problem again with each of `solvers`: from its
+// recorded start, or from a cold start when `cold`. The solvers take turns
+// problem by problem, so that a change in the machine's speed during the
+// replay (a shared virtual machine) is the same for all of them.
+std::vector<Replay> ReplayRecorded(const std::vector<guidance::NmpcSolver*>& solvers,
+                                   const guidance::NmpcParams& params,
+                                   const std::vector<Recorded>& recorded, bool cold) {
   guidance::NmpcProblem problem(params);
   guidance::Iterate start;
   start.Resize(problem);
   guidance::SolveResult result;
   result.Resize(problem);
-  Replay replay;
+  std::vector<Replay> replays(solvers.size());
   for (const Recorded& r : recorded) {
     if (cold) guidance::ColdStart(problem, r.input.initial, &start);
     problem.SetInput(r.input, r.switch_step);
-    const auto t0 = std::chrono::steady_clock::now();
-    solver.Solve(problem, cold ? start : r.start, &result);
-    replay.ms.push_back(
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-    replay.statuses.push_back(result.status);
-    replay.first_controls.push_back(result.first_control);
-    replay.objectives.push_back(result.objective);
-    replay.iterations += result.iterations;
-    replay.failures += guidance::IsUsable(result.status) ? 0 : 1;
+    for (size_t i = 0; i < solvers.size(); ++i) {
+      Replay& replay = replays[i];
+      const auto t0 = std::chrono::steady_clock::now();
+      solvers[i]->Solve(problem, cold ? start : r.start, &result);
+      replay.ms.push_back(
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      replay.statuses.push_back(result.status);
+      replay.first_controls.push_back(result.first_control);
+      replay.objectives.push_back(result.objective);
+      replay.iterations += result.iterations;
+      replay.failures += guidance::IsUsable(result.status) ? 0 : 1;
+    }
   }
-  return replay;
+  return replays;
 }
 
 nlohmann::json ReplayFigures(const Replay& r) {
@@ -198,7 +204,7 @@ void RunMpcBench(const MpcBenchOptions& o) {
   int cold_failures = 0;
   if (o.cold && !o.compare) {
     const auto solver = MakeBenchSolver(kind, o.ipopt);
-    const Replay cold = ReplayRecorded(*solver, config.nmpc, recorded, /*cold=*/true);
+    const Replay cold = ReplayRecorded({solver.get()}, config.nmpc, recorded, /*cold=*/true)[0];
     cold_ms = cold.ms;
     cold_failures = cold.failures;
   }
@@ -230,14 +236,16 @@ void RunMpcBench(const MpcBenchOptions& o) {
   if (o.compare) {
     // Both backends on the closed loop's problems, each from the start the
     // loop's solver got, so that they differ in the solver alone.
-    std::fprintf(stderr, "bench mpc: replaying %zu solves with structured, then ipopt\n",
+    std::fprintf(stderr, "bench mpc: replaying %zu solves with structured and ipopt in turn\n",
                  recorded.size());
     const auto structured_solver = MakeBenchSolver(engine::SolverKind::kStructured, o.ipopt);
-    const Replay structured = ReplayRecorded(*structured_solver, config.nmpc, recorded, false);
     const auto ipopt_solver = MakeBenchSolver(engine::SolverKind::kIpopt, o.ipopt);
-    const Replay ipopt = ReplayRecorded(*ipopt_solver, config.nmpc, recorded, false);
+    const std::vector<Replay> both =
+        ReplayRecorded({structured_solver.get(), ipopt_solver.get()}, config.nmpc, recorded, false);
+    const Replay& structured = both[0];
+    const Replay& ipopt = both[1];
     double max_control_diff = 0.0, max_objective_rel_diff = 0.0;
-    int compared = 0;      // steps at which both are usable
+    int compared = 0;       // steps at which both are usable
     int disagreements = 0;  // of those, steps beyond the test's 1e-3 control or 1e-4 cost
     for (size_t i = 0; i < recorded.size(); ++i) {
       if (!guidance::IsUsable(structured.statuses[i]) || !guidance::IsUsable(ipopt.statuses[i])) {
@@ -249,7 +257,8 @@ void RunMpcBench(const MpcBenchOptions& o) {
           (structured.first_controls[i] - ipopt.first_controls[i]).lpNorm<Eigen::Infinity>());
       // Relative to Ipopt's objective (which is positive in practice).
       const double f = ipopt.objectives[i];
-      const double cost_diff = std::abs(structured.objectives[i] - f) / std::max(std::abs(f), 1e-12);
+      const double cost_diff =
+          std::abs(structured.objectives[i] - f) / std::max(std::abs(f), 1e-12);
       const double control_diff =
           (structured.first_controls[i] - ipopt.first_controls[i]).lpNorm<Eigen::Infinity>();
       max_objective_rel_diff = std::max(max_objective_rel_diff, cost_diff);

@@ -13,28 +13,21 @@
 #include <string>
 #include <vector>
 
+#include "tests/guidance/dense_test_matrices.h"
+
 namespace evacsim::guidance {
 namespace {
 
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
+using test_support::ExpectInertia;
+using test_support::Spectrum;
+using test_support::SpectrumOf;
+using test_support::Symmetric;
+using test_support::Uniform;
 using Block = BlockTridiagonalLdlt::Block;
 
 constexpr int kMax = BunchKaufman::kMaxSize;
-
-MatrixXd Uniform(int rows, int cols, std::mt19937& rng, double scale = 1.0) {
-  std::uniform_real_distribution<double> u(-scale, scale);
-  MatrixXd m(rows, cols);
-  for (int j = 0; j < cols; ++j) {
-    for (int i = 0; i < rows; ++i) m(i, j) = u(rng);
-  }
-  return m;
-}
-
-MatrixXd Symmetric(int n, std::mt19937& rng) {
-  const MatrixXd m = Uniform(n, n, rng);
-  return 0.5 * (m + m.transpose());
-}
 
 int Int(int lo, int hi, std::mt19937& rng) {
   return std::uniform_int_distribution<int>(lo, hi)(rng);
@@ -150,30 +143,6 @@ Banded RandomBanded(const std::vector<int>& sizes, std::mt19937& rng) {
   return b;
 }
 
-struct Spectrum {
-  Inertia inertia;
-  double condition = 0.0;
-};
-
-Spectrum SpectrumOf(const MatrixXd& a) {
-  const VectorXd lambda =
-      Eigen::SelfAdjointEigenSolver<MatrixXd>(a, Eigen::EigenvaluesOnly).eigenvalues();
-  Spectrum s;
-  const double big = lambda.cwiseAbs().maxCoeff(), small = lambda.cwiseAbs().minCoeff();
-  const double zero = 1e-10 * std::max(big, 1e-300);
-  for (int i = 0; i < int(lambda.size()); ++i) {
-    if (lambda[i] > zero) {
-      ++s.inertia.positive;
-    } else if (lambda[i] < -zero) {
-      ++s.inertia.negative;
-    } else {
-      ++s.inertia.zero;
-    }
-  }
-  s.condition = small > 0.0 ? big / small : std::numeric_limits<double>::infinity();
-  return s;
-}
-
 // The matrix is well conditioned, and so is every Schur complement the
 // elimination meets (an unpivoted block elimination needs that): the 1e-9
 // checks then measure the factor.
@@ -203,12 +172,6 @@ std::string Describe(const Banded& b, int c) {
   std::string s = "case " + std::to_string(c) + " sizes";
   for (int n : b.sizes) s += " " + std::to_string(n);
   return s;
-}
-
-void ExpectInertia(const Inertia& got, const Inertia& want, const std::string& what) {
-  EXPECT_EQ(got.positive, want.positive) << what;
-  EXPECT_EQ(got.negative, want.negative) << what;
-  EXPECT_EQ(got.zero, want.zero) << what;
 }
 
 // Factor, Solve, Multiply and the inertia of `b` against dense Eigen.

@@ -12,11 +12,18 @@
 #include <string>
 #include <vector>
 
+#include "tests/guidance/dense_test_matrices.h"
+
 namespace evacsim::guidance {
 namespace {
 
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
+using test_support::ExpectInertia;
+using test_support::Spectrum;
+using test_support::SpectrumOf;
+using test_support::Symmetric;
+using test_support::Uniform;
 using Matrix = BunchKaufman::Matrix;
 
 enum class Kind {
@@ -40,20 +47,6 @@ const char* Name(Kind kind) {
 
 constexpr Kind kKinds[] = {Kind::kDefinite, Kind::kIndefinite, Kind::kRandom, Kind::kSaddle,
                            Kind::kZeroDiagonal};
-
-MatrixXd Uniform(int rows, int cols, std::mt19937& rng, double scale = 1.0) {
-  std::uniform_real_distribution<double> u(-scale, scale);
-  MatrixXd m(rows, cols);
-  for (int j = 0; j < cols; ++j) {
-    for (int i = 0; i < rows; ++i) m(i, j) = u(rng);
-  }
-  return m;
-}
-
-MatrixXd Symmetric(int n, std::mt19937& rng) {
-  const MatrixXd m = Uniform(n, n, rng);
-  return 0.5 * (m + m.transpose());
-}
 
 MatrixXd Orthogonal(int n, std::mt19937& rng) {
   const Eigen::HouseholderQR<MatrixXd> qr(Uniform(n, n, rng));
@@ -99,32 +92,6 @@ MatrixXd Make(Kind kind, int n, std::mt19937& rng) {
   return {};
 }
 
-struct Spectrum {
-  Inertia inertia;
-  double condition = 0.0;  // max |lambda| / min |lambda|
-  double inverse_norm = 0.0;
-};
-
-Spectrum SpectrumOf(const MatrixXd& a) {
-  const VectorXd lambda =
-      Eigen::SelfAdjointEigenSolver<MatrixXd>(a, Eigen::EigenvaluesOnly).eigenvalues();
-  Spectrum s;
-  const double big = lambda.cwiseAbs().maxCoeff(), small = lambda.cwiseAbs().minCoeff();
-  const double zero = 1e-10 * std::max(big, 1e-300);
-  for (int i = 0; i < int(lambda.size()); ++i) {
-    if (lambda[i] > zero) {
-      ++s.inertia.positive;
-    } else if (lambda[i] < -zero) {
-      ++s.inertia.negative;
-    } else {
-      ++s.inertia.zero;
-    }
-  }
-  s.condition = small > 0.0 ? big / small : std::numeric_limits<double>::infinity();
-  s.inverse_norm = small > 0.0 ? 1.0 / small : std::numeric_limits<double>::infinity();
-  return s;
-}
-
 // A well-conditioned (cond <= 1e5) matrix of the kind: the solution checks
 // at 1e-9 then measure the factor, not the conditioning.
 MatrixXd MakeWellConditioned(Kind kind, int n, std::mt19937& rng, int* rejected) {
@@ -155,12 +122,6 @@ Matrix LowerOnlyRandom(const MatrixXd& a, std::mt19937& rng) {
 
 std::string Describe(Kind kind, int n, int rep) {
   return std::string(Name(kind)) + " n=" + std::to_string(n) + " rep=" + std::to_string(rep);
-}
-
-void ExpectInertia(const Inertia& got, const Inertia& want, const std::string& what) {
-  EXPECT_EQ(got.positive, want.positive) << what;
-  EXPECT_EQ(got.negative, want.negative) << what;
-  EXPECT_EQ(got.zero, want.zero) << what;
 }
 
 constexpr int kReps = 8;

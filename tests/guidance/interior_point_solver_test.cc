@@ -147,6 +147,14 @@ void ExpectKkt(const NmpcProblem& problem, const SolveResult& r, const std::stri
   EXPECT_LE(k.sign, 0.0) << what;
 }
 
+// test_support::GenericInput with its switch step, from a cold start.
+void PoseGeneric(NmpcProblem* problem, Iterate* start) {
+  const NmpcInput in = test_support::GenericInput();
+  start->Resize(*problem);
+  ColdStart(*problem, in.initial, start);
+  problem->SetInput(in, problem->ChooseSwitchStep(in.next, start->z.data()));
+}
+
 TEST(InteriorPointSolverTest, NameIsStructured) {
   EXPECT_STREQ(MakeStructuredSolver()->name(), "structured");
 }
@@ -224,11 +232,8 @@ TEST(InteriorPointSolverTest, AgreesWithIpoptOnRandomProblems) {
 
 TEST(InteriorPointSolverTest, WarmStartFromTheSolutionConvergesAtOnce) {
   NmpcProblem problem{NmpcParams{}};
-  const NmpcInput in = test_support::GenericInput();
   Iterate start;
-  start.Resize(problem);
-  ColdStart(problem, in.initial, &start);
-  problem.SetInput(in, problem.ChooseSwitchStep(in.next, start.z.data()));
+  PoseGeneric(&problem, &start);
   auto solver = MakeStructured();
   SolveResult cold, warm;
   cold.Resize(problem);
@@ -267,11 +272,8 @@ TEST(InteriorPointSolverTest, InfeasibleProblemIsNotASuccess) {
 
 TEST(InteriorPointSolverTest, IterationAndTimeLimitsAreNotSuccesses) {
   NmpcProblem problem{NmpcParams{}};
-  const NmpcInput in = test_support::GenericInput();
   Iterate start;
-  start.Resize(problem);
-  ColdStart(problem, in.initial, &start);
-  problem.SetInput(in, problem.ChooseSwitchStep(in.next, start.z.data()));
+  PoseGeneric(&problem, &start);
   SolveResult r;
   r.Resize(problem);
   StructuredSettings few;
@@ -290,11 +292,8 @@ TEST(InteriorPointSolverTest, IterationAndTimeLimitsAreNotSuccesses) {
 // simulated run must be reproducible.
 TEST(InteriorPointSolverTest, IsDeterministic) {
   NmpcProblem problem{NmpcParams{}};
-  const NmpcInput in = test_support::GenericInput();
   Iterate start;
-  start.Resize(problem);
-  ColdStart(problem, in.initial, &start);
-  problem.SetInput(in, problem.ChooseSwitchStep(in.next, start.z.data()));
+  PoseGeneric(&problem, &start);
   auto solver = MakeStructured();
   SolveResult r1, r2;
   r1.Resize(problem);
