@@ -36,9 +36,9 @@ guidance:
   viewpoint_margin: 0.5    # ...but stays this far short of the first wall in its sight (m)
   viewpoint: ahead         # ahead: along the route while the person faces back along it;
                            # heading: always along the person's heading (the paper's Eq. 1)
-  # solver: ipopt          # the NMPC backend: ipopt, or structured (the stage-wise interior
-                           # point, with Ipopt as its fallback); left out, evacsim's default
-                           # (`--solver` overrides either)
+  solver: structured       # the NMPC backend: structured (the stage-wise interior point,
+                           # with Ipopt as its per-step fallback; the default) or ipopt
+                           # (`--solver` overrides it)
   control_weight: 0.1      # g: weight of |u|^2
   personal_space: 1.3      # rho: the UAV is kept out of this disc around the person (m)...
   personal_space_weight: 4.0  # ...by a penalty of this weight (0: off)
