@@ -90,9 +90,8 @@ const GuideCommand& Guide::Step(const NmpcInput& given, double since_last_s) {
     // in that ellipse. The ellipse is grown about its centre until it holds
     // the agent and the point where it would stop braking straight ahead (at
     // levels 0.99 and 0.9: room to brake a little short of full), for this
-    // solve only; the knots from the switch step on
-    // are held in the next ellipse as given, which leads the agent back into
-    // the map's free space.
+    // solve only. The knots from the switch step on are held in the next
+    // ellipse as given, which leads the agent back into the map's free space.
     const double level = given.current.Level(given.initial.head<2>());
     const double rest = given.current.Level(RestPoint(problem_.params().bounds, given.initial));
     const bool regrow = level > 1.0 || rest > 1.0;
