@@ -84,18 +84,21 @@ const GuideCommand& Guide::Step(const NmpcInput& given, double since_last_s) {
     ++stats_.invalid_inputs;
     command_.status = SolveStatus::kInvalidInput;
   } else {
-    // An agent that cannot stop inside its current ellipse (it flew a
-    // fallback plan across an ellipse switch, or it is at the edge moving
-    // out) has no feasible plan: the first stretch of the horizon must lie
-    // in that ellipse. The ellipse is grown about its centre until it holds
-    // the agent and the point where it would stop braking straight ahead (at
-    // levels 0.99 and 0.9: room to brake a little short of full), for this
-    // solve only. The knots from the switch step on are held in the next
-    // ellipse as given, which leads the agent back into the map's free space.
+    // An agent outside its current ellipse (it flew a fallback plan across
+    // an ellipse switch) has no feasible plan: the first stretch of the
+    // horizon must lie in that ellipse. The ellipse is grown about its
+    // centre, for this solve only, until it holds the agent and the point
+    // where the agent would stop braking straight ahead (at levels 0.99 and
+    // 0.9: room to brake a little short of full); holding the agent alone
+    // leaves no plan when it flies outward. The knots from the switch step on
+    // are held in the next ellipse as given, which leads the agent back into
+    // the map's free space. An agent inside is never grown for: the switch
+    // step lets it fly on into the next ellipse, and a grown ellipse reaches
+    // past the map's free space (the UAV flew into walls when it was).
     const double level = given.current.Level(given.initial.head<2>());
-    const double rest = given.current.Level(RestPoint(problem_.params().bounds, given.initial));
-    const bool regrow = level > 1.0 || rest > 1.0;
+    const bool regrow = level > 1.0;
     if (regrow) {
+      const double rest = given.current.Level(RestPoint(problem_.params().bounds, given.initial));
       adjusted_ = given;
       adjusted_.current.shape /= std::max(level / kRegrowLevel, rest / kRestLevel);
       ++stats_.regrown;

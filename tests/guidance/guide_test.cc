@@ -146,25 +146,28 @@ TEST(GuideTest, AnAgentOutsideItsEllipseGetsItGrownForTheSolve) {
   EXPECT_EQ(guide.problem().input().current.shape, in.current.shape);
 }
 
-TEST(GuideTest, AnAgentThatCannotStopInsideItsEllipseGetsItGrownToItsStop) {
-  // Inside, at level 0.98 on the long axis, flying outward at 1.2 m/s: it
-  // needs 0.48 m to stop at a_max = 1.5 m/s^2 and has about 2 cm, so no plan
-  // keeps it in the ellipse as given (the bench corridor's infeasible solves).
+TEST(GuideTest, AnAgentOutsideItsEllipseFlyingOutGetsItGrownToItsStop) {
+  // Outside, at level 1.02 on the long axis, flying outward at 1.2 m/s: it
+  // needs 0.48 m to stop at a_max = 1.5 m/s^2. Grown only to hold the agent
+  // at 0.99, the ellipse leaves it 1.5 cm: no plan (the bench corridor's
+  // infeasible solves).
   NmpcInput in = LeadInput();
-  in.current = EllipseFromAxes({0.0, 0.0}, 2.0 / std::sqrt(0.98), 1.0);
+  in.current = EllipseFromAxes({0.0, 0.0}, 2.0 / std::sqrt(1.02), 1.0);
   in.next = EllipseFromAxes({0.0, 2.5}, 3.0, 2.0);  // to the side: no help there
   in.goal = {0.0, 3.0};
   in.initial[unicycle::kV] = 1.2;
-  ASSERT_LT(in.current.Level(in.initial.head<2>()), 1.0);
+  ASSERT_GT(in.current.Level(in.initial.head<2>()), 1.0);
   const Eigen::Vector2d rest = in.initial.head<2>() + Eigen::Vector2d(0.48, 0.0);
   Guide guide(NmpcParams{}, MakeTestSolver());
   const GuideCommand& cmd = guide.Step(in, 0.1);
   EXPECT_TRUE(IsUsable(cmd.status)) << ToString(cmd.status);
   EXPECT_EQ(guide.stats().regrown, 1);
   EXPECT_NEAR(guide.problem().input().current.Level(rest), 0.9, 1e-9);
-  // As given, the same problem has no solution.
+  // Grown to hold the agent alone, the same problem has no solution.
+  NmpcInput agent_only = in;
+  agent_only.current.shape *= 0.99 / in.current.Level(in.initial.head<2>());
   NmpcProblem problem{NmpcParams{}};
-  problem.SetInput(in, problem.steps() + 1);
+  problem.SetInput(agent_only, problem.steps());
   Iterate start;
   start.Resize(problem);
   ColdStart(problem, in.initial, &start);
@@ -172,6 +175,11 @@ TEST(GuideTest, AnAgentThatCannotStopInsideItsEllipseGetsItGrownToItsStop) {
   r.Resize(problem);
   MakeTestSolver()->Solve(problem, start, &r);
   EXPECT_FALSE(IsUsable(r.status)) << ToString(r.status);
+  // Inside its ellipse, even flying out fast, the agent's ellipse is not grown.
+  in.current = EllipseFromAxes({0.0, 0.0}, 2.0 / std::sqrt(0.98), 1.0);
+  guide.Step(in, 0.1);
+  EXPECT_EQ(guide.stats().regrown, 1);
+  EXPECT_EQ(guide.problem().input().current.shape, in.current.shape);
 }
 
 TEST(GuideTest, AtSwitchStepOneAnAgentInsideTheNextEllipseIsHeldInIt) {
