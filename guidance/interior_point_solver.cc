@@ -369,6 +369,7 @@ SolveStatus InteriorPointSolver::Run(const NmpcProblem& problem, const Iterate& 
   const double theta_min = 1e-4 * std::max(1.0, theta0);
   filter_.clear();
   double filter_mu = mu;
+  double phi_accepted = 0.0, phi_mu = -1.0;  // phi_mu < 0: none yet
 
   for (int iter = 0;; ++iter) {
     result->iterations = iter;
@@ -412,7 +413,9 @@ SolveStatus InteriorPointSolver::Run(const NmpcProblem& problem, const Iterate& 
     DualSteps(mu, tau, &alpha_p, &alpha_d);
 
     // Filter line search on theta and phi.
-    const double theta = c_.lpNorm<1>(), phi = Phi(z_, s_, mu);
+    // phi of the point the last line search accepted, unless mu moved since.
+    const double theta = c_.lpNorm<1>();
+    const double phi = phi_mu == mu ? phi_accepted : Phi(z_, s_, mu);
     auto slope_of = [&] {
       double slope = grad_.dot(step_.head(n_));
       for (int j : lower_) slope -= mu * step_[j] / BarrierGap(j, z_.data(), false);
@@ -456,6 +459,7 @@ SolveStatus InteriorPointSolver::Run(const NmpcProblem& problem, const Iterate& 
       const auto [theta_t, phi_t] = try_point(alpha);
       if (acceptable_point(theta_t, phi_t, alpha)) {
         accepted = true;
+        phi_accepted = phi_t;
         break;
       }
       if (!first || theta_t < theta) continue;
@@ -472,6 +476,7 @@ SolveStatus InteriorPointSolver::Run(const NmpcProblem& problem, const Iterate& 
         const auto [theta_s, phi_s] = try_point(alpha_soc);
         if (acceptable_point(theta_s, phi_s, alpha)) {
           accepted = true;
+          phi_accepted = phi_s;
           alpha = alpha_soc;
         } else if (theta_s > kSocKappa * theta_before) {
           break;
@@ -487,6 +492,7 @@ SolveStatus InteriorPointSolver::Run(const NmpcProblem& problem, const Iterate& 
     if (!accepted) return acceptable ? SolveStatus::kAcceptable : SolveStatus::kNumericalFailure;
     if (!phi_type) filter_.emplace_back((1.0 - kGammaTheta) * theta, phi - kGammaPhi * theta);
     DualSteps(mu, tau, &alpha_p, &alpha_d);
+    phi_mu = mu;
     z_ = z_trial_;
     s_ = s_trial_;
     g_ = g_trial_;
