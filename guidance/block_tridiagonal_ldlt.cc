@@ -66,7 +66,7 @@ bool BlockTridiagonalLdlt::Factor(double pivot_tolerance) {
     if (!ok) return false;
     if (k > 0) {
       // In a stage layout B_k couples few columns of block k - 1 (a knot's
-      // variables and one row), which halves the work.
+      // variables), which halves the work.
       int first = 0;
       while (first < sizes_[k - 1] - 1 && lower_[k].col(first).isZero(0.0)) ++first;
       coupled_[k] = sizes_[k - 1] - first;

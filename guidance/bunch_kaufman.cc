@@ -11,6 +11,14 @@ namespace {
 constexpr double kAlpha = 0.6403882032022076;
 constexpr int kLd = BunchKaufman::kMaxSize;
 
+// The solve with a 2 x 2 pivot [d11 d21; d21 d22] of determinant det, in
+// place: the same formula builds L in Factor and applies D^-1 in the solves.
+void SolvePivot2(double d11, double d21, double d22, double det, double* y0, double* y1) {
+  const double a = *y0, b = *y1;
+  *y0 = (d22 * a - d21 * b) / det;
+  *y1 = (d11 * b - d21 * a) / det;
+}
+
 }  // namespace
 
 bool BunchKaufman::Factor(const Matrix& a, double pivot_tolerance, const double* row_scale) {
@@ -109,19 +117,40 @@ bool BunchKaufman::Factor(const Matrix& a, double pivot_tolerance, const double*
     }
     // C = the two columns below the pivot; L = C D^-1; A22 -= L C'.
     for (int j = k + 2; j < n_; ++j) {
-      const double c0 = at(j, k), c1 = at(j, k + 1);
-      const double l0 = (c0 * d22 - c1 * d21) / det, l1 = (c1 * d11 - c0 * d21) / det;
+      double l0 = at(j, k), l1 = at(j, k + 1);
+      SolvePivot2(d11, d21, d22, det, &l0, &l1);
       if (l0 == 0.0 && l1 == 0.0) continue;
       for (int i = j; i < n_; ++i) at(i, j) -= at(i, k) * l0 + at(i, k + 1) * l1;
     }
-    for (int i = k + 2; i < n_; ++i) {
-      const double c0 = at(i, k), c1 = at(i, k + 1);
-      at(i, k) = (c0 * d22 - c1 * d21) / det;
-      at(i, k + 1) = (c1 * d11 - c0 * d21) / det;
-    }
+    for (int i = k + 2; i < n_; ++i) SolvePivot2(d11, d21, d22, det, &at(i, k), &at(i, k + 1));
     k += 2;
   }
   return true;
+}
+
+void BunchKaufman::LowerSolve(double* y) const {
+  const double* w = w_.data();
+  auto at = [w](int i, int j) { return w[i + kLd * j]; };
+  for (int k = 0; k < n_; ++k) {
+    if (pivot_[k] == 1 && y[k] != 0.0) {
+      for (int i = k + 1; i < n_; ++i) y[i] -= at(i, k) * y[k];
+    } else if (pivot_[k] == 2) {
+      for (int i = k + 2; i < n_; ++i) y[i] -= at(i, k) * y[k] + at(i, k + 1) * y[k + 1];
+    }
+  }
+}
+
+void BunchKaufman::DiagonalSolve(double* y) const {
+  const double* w = w_.data();
+  auto at = [w](int i, int j) { return w[i + kLd * j]; };
+  for (int k = 0; k < n_; ++k) {
+    if (pivot_[k] == 1) {
+      y[k] /= at(k, k);
+    } else if (pivot_[k] == 2) {
+      const double d11 = at(k, k), d21 = at(k + 1, k), d22 = at(k + 1, k + 1);
+      SolvePivot2(d11, d21, d22, d11 * d22 - d21 * d21, &y[k], &y[k + 1]);
+    }
+  }
 }
 
 void BunchKaufman::Solve(double* x) const {
@@ -129,23 +158,8 @@ void BunchKaufman::Solve(double* x) const {
   auto at = [w](int i, int j) { return w[i + kLd * j]; };
   std::array<double, kMaxSize> y;
   for (int i = 0; i < n_; ++i) y[i] = x[perm_[i]];
-  for (int k = 0; k < n_; ++k) {  // L z = y
-    if (pivot_[k] == 1) {
-      for (int i = k + 1; i < n_; ++i) y[i] -= at(i, k) * y[k];
-    } else if (pivot_[k] == 2) {
-      for (int i = k + 2; i < n_; ++i) y[i] -= at(i, k) * y[k] + at(i, k + 1) * y[k + 1];
-    }
-  }
-  for (int k = 0; k < n_; ++k) {  // D w = z
-    if (pivot_[k] == 1) {
-      y[k] /= at(k, k);
-    } else if (pivot_[k] == 2) {
-      const double d11 = at(k, k), d21 = at(k + 1, k), d22 = at(k + 1, k + 1);
-      const double det = d11 * d22 - d21 * d21, y0 = y[k], y1 = y[k + 1];
-      y[k] = (d22 * y0 - d21 * y1) / det;
-      y[k + 1] = (d11 * y1 - d21 * y0) / det;
-    }
-  }
+  LowerSolve(y.data());
+  DiagonalSolve(y.data());
   for (int k = n_ - 1; k >= 0; --k) {  // L' v = w
     if (pivot_[k] == 1) {
       for (int i = k + 1; i < n_; ++i) y[k] -= at(i, k) * y[i];
@@ -160,38 +174,18 @@ void BunchKaufman::Solve(double* x) const {
 }
 
 void BunchKaufman::ForwardSolve(Matrix* b) const {
-  const double* w = w_.data();
-  auto at = [w](int i, int j) { return w[i + kLd * j]; };
-  Matrix& m = *b;
   std::array<double, kMaxSize> y;
-  for (int c = 0; c < m.cols(); ++c) {
-    double* x = m.col(c).data();
+  for (int c = 0; c < b->cols(); ++c) {
+    double* x = b->col(c).data();
     for (int i = 0; i < n_; ++i) y[i] = x[perm_[i]];
-    for (int k = 0; k < n_; ++k) {
-      if (pivot_[k] == 1 && y[k] != 0.0) {
-        for (int i = k + 1; i < n_; ++i) y[i] -= at(i, k) * y[k];
-      } else if (pivot_[k] == 2) {
-        for (int i = k + 2; i < n_; ++i) y[i] -= at(i, k) * y[k] + at(i, k + 1) * y[k + 1];
-      }
-    }
-    for (int i = 0; i < n_; ++i) x[i] = y[i];
+    LowerSolve(y.data());
+    std::copy_n(y.data(), n_, x);
   }
 }
 
 void BunchKaufman::DiagonalSolve(const Matrix& b, Matrix* d) const {
-  const double* w = w_.data();
-  auto at = [w](int i, int j) { return w[i + kLd * j]; };
-  d->resize(b.rows(), b.cols());
-  for (int k = 0; k < n_; ++k) {
-    if (pivot_[k] == 1) {
-      d->row(k) = b.row(k) / at(k, k);
-    } else if (pivot_[k] == 2) {
-      const double d11 = at(k, k), d21 = at(k + 1, k), d22 = at(k + 1, k + 1);
-      const double det = d11 * d22 - d21 * d21;
-      d->row(k) = (d22 * b.row(k) - d21 * b.row(k + 1)) / det;
-      d->row(k + 1) = (d11 * b.row(k + 1) - d21 * b.row(k)) / det;
-    }
-  }
+  *d = b;
+  for (int c = 0; c < d->cols(); ++c) DiagonalSolve(d->col(c).data());
 }
 
 }  // namespace evacsim::guidance

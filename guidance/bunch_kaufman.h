@@ -42,6 +42,10 @@ class BunchKaufman {
   void DiagonalSolve(const Matrix& b, Matrix* d) const;
 
  private:
+  // On a vector already permuted (P x): L z = y and D w = z, in place.
+  void LowerSolve(double* y) const;
+  void DiagonalSolve(double* y) const;
+
   int n_ = 0;
   // The working matrix, column-major with leading dimension kMaxSize: L
   // below the diagonal, D on it (and below it at 2x2 pivots). Plain loops on

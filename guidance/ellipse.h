@@ -16,6 +16,10 @@ struct Ellipse {
     const Eigen::Vector2d d = p - center;
     return d.dot(shape * d);
   }
+  // d Level / d p = 2 shape (p - center): the ellipse constraints' gradient.
+  Eigen::Vector2d LevelGradient(const Eigen::Vector2d& p) const {
+    return 2.0 * shape * (p - center);
+  }
   bool Contains(const Eigen::Vector2d& p, double tolerance = 0.0) const {
     return Level(p) <= 1.0 + tolerance;
   }

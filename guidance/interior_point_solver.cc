@@ -95,10 +95,10 @@ class InteriorPointSolver : public NmpcSolver {
   // The bound-multiplier steps and the largest fraction-to-the-boundary
   // step sizes for the current step.
   void DualSteps(double mu, double tau, double* alpha_primal, double* alpha_dual);
-  // theta (l1 constraint violation) and phi (barrier objective) at (z, s)
-  // with constraint values g.
-  double Theta(const VectorXd& g, const VectorXd& s) const;
+  // phi, the barrier objective at (z, s).
   double Phi(const VectorXd& z, const VectorXd& s, double mu) const;
+  // The constraint residuals at (z, s) with constraint values g: g_E, and
+  // g_I + s - 1; theta is their l1 norm.
   void Residuals(const VectorXd& g, const VectorXd& s, VectorXd* c) const;
   void LeastSquaresMultipliers();
   double BarrierGap(int j, const double* z, bool upper) const {
@@ -342,10 +342,6 @@ void InteriorPointSolver::Residuals(const VectorXd& g, const VectorXd& s, Vector
   c->tail(m_in_) = g.tail(m_in_) + s - VectorXd::Ones(m_in_);
 }
 
-double InteriorPointSolver::Theta(const VectorXd& g, const VectorXd& s) const {
-  return g.head(m_eq_).lpNorm<1>() + (g.tail(m_in_) + s - VectorXd::Ones(m_in_)).lpNorm<1>();
-}
-
 double InteriorPointSolver::Phi(const VectorXd& z, const VectorXd& s, double mu) const {
   double phi = prepared_for_->Objective(z.data());
   for (int j : lower_) phi -= mu * std::log(BarrierGap(j, z.data(), false));
@@ -364,7 +360,8 @@ SolveStatus InteriorPointSolver::Run(const NmpcProblem& problem, const Iterate& 
   const double mu_min = std::min(settings_.tol, kCompInfTol) / (kBarrierTolFactor + 1.0);
   last_delta_w_ = 0.0;
   // The filter's envelope (Ipopt's theta_max and theta_min).
-  const double theta0 = Theta(g_, s_);
+  Residuals(g_, s_, &c_);
+  const double theta0 = c_.lpNorm<1>();
   const double theta_max = 1e4 * std::max(1.0, theta0);
   const double theta_min = 1e-4 * std::max(1.0, theta0);
   filter_.clear();
@@ -445,16 +442,17 @@ SolveStatus InteriorPointSolver::Run(const NmpcProblem& problem, const Iterate& 
       if (phi_type) return phi_t <= phi + kArmijo * a * slope;
       return theta_t <= (1.0 - kGammaTheta) * theta || phi_t <= phi - kGammaPhi * theta;
     };
-    // The point a along the current step.
+    // The point a along the current step, with its residuals in c_trial_.
     auto try_point = [&](double a) {
       z_trial_ = z_ + a * step_.head(n_);
       s_trial_ = s_ + a * ds_;
       problem.Constraints(z_trial_.data(), g_trial_.data());
-      return std::pair{Theta(g_trial_, s_trial_), Phi(z_trial_, s_trial_, mu)};
+      Residuals(g_trial_, s_trial_, &c_trial_);
+      return std::pair{c_trial_.lpNorm<1>(), Phi(z_trial_, s_trial_, mu)};
     };
 
     double alpha = alpha_p;
-    bool accepted = false;
+    bool accepted = false, corrected = false;  // corrected: a second-order step was solved
     for (bool first = true; alpha >= alpha_min; alpha *= 0.5, first = false) {
       const auto [theta_t, phi_t] = try_point(alpha);
       if (acceptable_point(theta_t, phi_t, alpha)) {
@@ -466,9 +464,9 @@ SolveStatus InteriorPointSolver::Run(const NmpcProblem& problem, const Iterate& 
       // Second-order corrections of the full step against the Maratos
       // effect: the same matrix, with c_soc = alpha c(x) + c(x_trial) in
       // the rhs, while each one cuts theta by kSocKappa.
-      Residuals(g_trial_, s_trial_, &c_soc_);
-      c_soc_ += alpha * c_;
+      c_soc_ = c_trial_ + alpha * c_;
       double theta_before = theta_t;
+      corrected = true;
       for (int p = 0; p < kMaxSoc && !accepted; ++p) {
         ComputeStep(mu, c_soc_);
         double alpha_soc, unused;
@@ -482,7 +480,6 @@ SolveStatus InteriorPointSolver::Run(const NmpcProblem& problem, const Iterate& 
           break;
         } else {
           theta_before = theta_s;
-          Residuals(g_trial_, s_trial_, &c_trial_);
           c_soc_ = alpha_soc * c_soc_ + c_trial_;
         }
       }
@@ -491,7 +488,10 @@ SolveStatus InteriorPointSolver::Run(const NmpcProblem& problem, const Iterate& 
     }
     if (!accepted) return acceptable ? SolveStatus::kAcceptable : SolveStatus::kNumericalFailure;
     if (!phi_type) filter_.emplace_back((1.0 - kGammaTheta) * theta, phi - kGammaPhi * theta);
-    DualSteps(mu, tau, &alpha_p, &alpha_d);
+    // The bound-multiplier steps of the step taken: solved again if a
+    // second-order correction was (the Newton step is recomputed after a
+    // failed one, with the same result).
+    if (corrected) DualSteps(mu, tau, &alpha_p, &alpha_d);
     phi_mu = mu;
     z_ = z_trial_;
     s_ = s_trial_;

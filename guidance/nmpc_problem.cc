@@ -104,8 +104,7 @@ LocalJac DefectJacobian(const Midpoint& m, double h) {
 }
 
 LocalRow MidpointEllipseJacobian(const Midpoint& m, const Ellipse& e) {
-  const Eigen::Vector2d grad = 2.0 * e.shape * (m.zc.head<2>() - e.center);
-  return grad.transpose() * m.dzc.topRows<2>();
+  return e.LevelGradient(m.zc.head<2>()).transpose() * m.dzc.topRows<2>();
 }
 
 // The Hessian of one interval's share of the Lagrangian: the defect rows
@@ -126,7 +125,7 @@ LocalHess IntervalHessian(const Midpoint& m, const State& lambda, double mu, con
   // weight the midpoint's curvature (nu), q's gradient the ellipse's.
   const State nu = m.jc.leftCols<kNx>().transpose() * lambda;
   State nu_q = State::Zero();
-  nu_q.head<2>() = 2.0 * e.shape * (m.zc.head<2>() - e.center);
+  nu_q.head<2>() = e.LevelGradient(m.zc.head<2>());
   const State w0 = -h / 6.0 * lambda - h * h / 12.0 * nu + mu * h / 8.0 * nu_q;
   const State w1 = -h / 6.0 * lambda + h * h / 12.0 * nu - mu * h / 8.0 * nu_q;
   LocalHess out = LocalHess::Zero();
@@ -403,8 +402,7 @@ void NmpcProblem::Evaluate(const double* z, double obj_factor, const double* lam
       const LocalRow r = MidpointEllipseJacobian(m, ActiveEllipse(k));
       out = jacobian + jac_midpoint_begin_ + k * midpoint_stride;
       for (const Entry& e : jac_midpoint_) out[e.global] = r(e.local_col);
-      const Ellipse& ell = ActiveEllipse(k + 1);
-      const Eigen::Vector2d grad = 2.0 * ell.shape * (m.z1.head<2>() - ell.center);
+      const Eigen::Vector2d grad = ActiveEllipse(k + 1).LevelGradient(m.z1.head<2>());
       jacobian[jac_knot_begin_ + 2 * k] = grad.x();
       jacobian[jac_knot_begin_ + 2 * k + 1] = grad.y();
     }
