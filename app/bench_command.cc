@@ -252,15 +252,13 @@ void RunMpcBench(const MpcBenchOptions& o) {
         continue;
       }
       ++compared;
-      max_control_diff = std::max(
-          max_control_diff,
-          (structured.first_controls[i] - ipopt.first_controls[i]).lpNorm<Eigen::Infinity>());
-      // Relative to Ipopt's objective (which is positive in practice).
+      // The cost relative to Ipopt's objective (which is positive in practice).
       const double f = ipopt.objectives[i];
       const double cost_diff =
           std::abs(structured.objectives[i] - f) / std::max(std::abs(f), 1e-12);
       const double control_diff =
           (structured.first_controls[i] - ipopt.first_controls[i]).lpNorm<Eigen::Infinity>();
+      max_control_diff = std::max(max_control_diff, control_diff);
       max_objective_rel_diff = std::max(max_objective_rel_diff, cost_diff);
       if (control_diff > 1e-3 || cost_diff > 1e-4) {
         ++disagreements;

@@ -105,7 +105,7 @@ Kkt Residuals(const NmpcProblem& problem, const Iterate& it) {
   Eigen::VectorXd jac(problem.jacobian_rows().size());
   problem.JacobianValues(it.z.data(), jac.data());
   Eigen::VectorXd r = grad - it.z_lower + it.z_upper;
-  for (size_t t = 0; t < jac.size(); ++t) {
+  for (Eigen::Index t = 0; t < jac.size(); ++t) {
     r[problem.jacobian_cols()[t]] += jac[t] * it.lambda[problem.jacobian_rows()[t]];
   }
   Kkt k{};
