@@ -15,6 +15,7 @@ packages=(
   libblas-dev liblapack-dev  # ipopt.pc links -llapack -lblas; the -dev package does not pull them
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   zlib1g-dev                 # PNG output
+  libopencv-dev              # images and video
   ffmpeg                     # evacsim run --video
   libgtest-dev libgmock-dev  # configure reads tests/ in both modes
 )

@@ -18,15 +18,18 @@
 
 #include "app/commands.h"
 #include "app/solver_option.h"
-#include "engine/ellipse_world.h"
-#include "engine/map_generators.h"
-#include "engine/map_server.h"
-#include "engine/scene.h"
-#include "engine/sweep.h"
-#include "engine/trial.h"
-#include "guidance/ellipse_overlap.h"
-#include "guidance/offline_map.h"
-#include "guidance/warm_start.h"
+#include "engine/batch/sweep.h"
+#include "engine/common/statistics.h"
+#include "engine/maps/map_generators.h"
+#include "engine/maps/map_server.h"
+#include "engine/scene/scene.h"
+#include "engine/sim/trial.h"
+#include "engine/world/ellipse_world.h"
+#include "guidance/mapping/ellipse_overlap.h"
+#include "guidance/mapping/offline_map.h"
+#include "guidance/nmpc/warm_start.h"
+#include "guidance/solvers/interior_point_solver.h"
+#include "guidance/solvers/ipopt_solver.h"
 
 namespace evacsim::app {
 namespace {

@@ -8,11 +8,12 @@
 #include <vector>
 
 #include "app/commands.h"
-#include "engine/atomic_file.h"
-#include "engine/map_server.h"
-#include "engine/offline_map_io.h"
-#include "engine/png_writer.h"
-#include "guidance/offline_map.h"
+#include "engine/common/atomic_file.h"
+#include "engine/maps/map_server.h"
+#include "engine/maps/offline_map_json.h"
+#include "engine/pictures/offline_map_picture.h"
+#include "engine/pictures/png_writer.h"
+#include "guidance/mapping/offline_map.h"
 
 namespace evacsim::app {
 namespace {

@@ -9,12 +9,13 @@
 
 #include "app/commands.h"
 #include "app/solver_option.h"
-#include "engine/atomic_file.h"
-#include "engine/evaluation.h"
-#include "engine/png_writer.h"
-#include "engine/scene.h"
-#include "engine/trajectory_log.h"
-#include "engine/trial_picture.h"
+#include "engine/common/atomic_file.h"
+#include "engine/pictures/png_writer.h"
+#include "engine/pictures/trial_picture.h"
+#include "engine/scene/scene.h"
+#include "engine/scene/trial_builder.h"
+#include "engine/sim/evaluation.h"
+#include "engine/sim/trajectory_log.h"
 
 namespace evacsim::app {
 
@@ -65,8 +66,8 @@ void Run(const RunOptions& options) {
                engine::ToString(scene.guidance.method), engine::ToString(scene.guidance.solver),
                out.string().c_str());
 
-  const engine::TrialResult result = engine::RunSceneTrial(scene, setup);
-  const engine::TrialSummary summary = engine::Summarize(scene, setup, result);
+  const engine::TrialResult result = engine::RunSetupTrial(setup);
+  const engine::TrialSummary summary = engine::Summarize(setup, result);
   nlohmann::ordered_json json;
   json["scene"] = scene.file;
   json["method"] = engine::ToString(scene.guidance.method);

@@ -7,7 +7,7 @@
 #include <optional>
 #include <string>
 
-#include "engine/solver_kind.h"
+#include "engine/sim/solver_kind.h"
 
 namespace evacsim::app {
 

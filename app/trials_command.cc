@@ -4,18 +4,17 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <optional>
-#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "app/commands.h"
 #include "app/solver_option.h"
-#include "engine/atomic_file.h"
-#include "engine/sweep.h"
+#include "engine/batch/sweep.h"
+#include "engine/common/atomic_file.h"
+#include "engine/common/read_file.h"
 
 namespace evacsim::app {
 
@@ -141,11 +140,8 @@ void Merge(const MergeOptions& o) {
   std::vector<engine::TrialRow> rows;
   for (const std::string& dir : o.dirs) {
     const fs::path file = fs::path(dir) / "results.csv";
-    std::ifstream in(file, std::ios::binary);
-    if (!in) throw std::runtime_error(file.string() + ": cannot open");
-    std::ostringstream text;
-    text << in.rdbuf();
-    for (engine::TrialRow& r : engine::ParseResultsCsv(text.str(), file.string())) {
+    for (engine::TrialRow& r :
+         engine::ParseResultsCsv(engine::ReadFile(file, "results"), file.string())) {
       rows.push_back(std::move(r));
     }
   }

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/solver_kind.h"
+#include "engine/sim/solver_kind.h"
 #include "tests/app/run_evacsim.h"
 
 namespace {
@@ -392,7 +392,7 @@ TEST(Cli, MissingSceneFailsNamingIt) {
   const std::string scene = (dir / "nowhere.yaml").string();
   const Output o = Evacsim("run " + Quote(scene) + " --out " + Quote((dir / "o").string()));
   ExpectOneLineError(o);
-  EXPECT_THAT(o.err, HasSubstr(scene + ": cannot open"));
+  EXPECT_THAT(o.err, HasSubstr(scene + ": cannot read scene: No such file"));
   EXPECT_FALSE(fs::exists(dir / "o"));
 }
 

@@ -15,10 +15,10 @@
 #include <string>
 #include <vector>
 
-#include "engine/map_generators.h"
-#include "engine/scene.h"
-#include "engine/solver_kind.h"
-#include "guidance/occupancy_grid.h"
+#include "engine/maps/map_generators.h"
+#include "engine/scene/scene.h"
+#include "engine/sim/solver_kind.h"
+#include "guidance/mapping/occupancy_grid.h"
 #include "tests/app/run_evacsim.h"
 
 namespace {
@@ -291,7 +291,7 @@ TEST(TrialsCliBadInput, SceneNamingAMissingMap) {
   const fs::path tiny = WriteTinyScene(dir);
   ExpectFailsCleanly(
       "trials " + Quote(tiny) + " " + Quote(dir / "none.yaml") + " --out " + Quote(dir / "out"),
-      dir / "out", {(dir / "none.yaml").string() + ": cannot open"});
+      dir / "out", {(dir / "none.yaml").string() + ": cannot read scene: No such file"});
 }
 
 TEST(TrialsCliBadInput, UnwritableOutputFolder) {
@@ -388,9 +388,11 @@ TEST(TrialsCliBadInput, MergeOfAFolderWithoutResults) {
   WriteText(dir / "good" / "results.csv", TwoRowCsv());
   ExpectFailsCleanly(
       "merge " + Quote(dir / "good") + " " + Quote(dir / "empty") + " --out " + Quote(dir / "m"),
-      dir / "m", {(dir / "empty" / "results.csv").string() + ": cannot open"});
-  ExpectFailsCleanly("merge " + Quote(dir / "missing") + " --out " + Quote(dir / "m"), dir / "m",
-                     {(dir / "missing" / "results.csv").string() + ": cannot open"});
+      dir / "m",
+      {(dir / "empty" / "results.csv").string() + ": cannot read results: No such file"});
+  ExpectFailsCleanly(
+      "merge " + Quote(dir / "missing") + " --out " + Quote(dir / "m"), dir / "m",
+      {(dir / "missing" / "results.csv").string() + ": cannot read results: No such file"});
   // The good folder alone merges.
   const Output o = Evacsim("merge " + Quote(dir / "good") + " --out " + Quote(dir / "m"));
   ASSERT_EQ(o.exit_code, 0) << o.err;

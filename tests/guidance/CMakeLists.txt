@@ -1,20 +1,7 @@
 # The guidance layer's unit tests, in one binary to keep CI link time low.
-evacsim_test_binary(guidance_tests unit
-  allocation_test.cc
-  block_tridiagonal_ldlt_test.cc
-  bunch_kaufman_test.cc
-  distance_transform_test.cc
-  ellipse_overlap_test.cc
-  free_space_cover_test.cc
-  guide_test.cc
-  interior_point_solver_test.cc
-  ipopt_solver_test.cc
-  nmpc_params_test.cc
-  nmpc_problem_test.cc
-  offline_map_test.cc
-  route_follower_test.cc
-  stage_cost_test.cc
-  stage_kkt_test.cc
-  turning_points_test.cc
-  unicycle_test.cc
-  warm_start_test.cc)
+evacsim_test_binary(guidance_tests unit)
+# The offline-map tests also run on the generated and the real maps (engine/maps).
+target_link_libraries(guidance_tests PRIVATE evacsim_guidance evacsim_maps)
+add_subdirectory(mapping)
+add_subdirectory(nmpc)
+add_subdirectory(solvers)

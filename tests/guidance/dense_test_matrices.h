@@ -11,7 +11,7 @@
 #include <random>
 #include <string>
 
-#include "guidance/bunch_kaufman.h"
+#include "guidance/solvers/bunch_kaufman.h"
 
 namespace evacsim::guidance::test_support {
 

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <cstdint>
 
-#include "guidance/occupancy_grid.h"
+#include "guidance/mapping/occupancy_grid.h"
 
 namespace evacsim::guidance::test_support {
 

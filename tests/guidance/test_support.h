@@ -3,9 +3,10 @@
 
 #include <memory>
 
-#include "guidance/ellipse.h"
-#include "guidance/nmpc_problem.h"
-#include "guidance/nmpc_solver.h"
+#include "guidance/mapping/ellipse.h"
+#include "guidance/nmpc/nmpc_problem.h"
+#include "guidance/nmpc/nmpc_solver.h"
+#include "guidance/solvers/ipopt_solver.h"
 
 namespace evacsim::guidance::test_support {
 

@@ -1,0 +1,17 @@
+# app: the evacsim command line.
+add_executable(evacsim
+  main.cc
+  bench_command.cc
+  map_command.cc
+  run_command.cc
+  trials_command.cc)
+set(app_root "${PROJECT_BINARY_DIR}/include/evacsim_app")
+file(MAKE_DIRECTORY "${app_root}")
+file(CREATE_LINK "${CMAKE_CURRENT_SOURCE_DIR}" "${app_root}/app" SYMBOLIC)
+target_include_directories(evacsim PRIVATE "${app_root}")
+target_link_libraries(evacsim PRIVATE
+  evacsim_batch evacsim_scene evacsim_sim evacsim_maps evacsim_pictures evacsim_world
+  evacsim_common evacsim_guidance CLI11::CLI11)
+target_compile_options(evacsim PRIVATE ${EVACSIM_WARNINGS})
+# ./build/evacsim, as the README and setup.sh call it.
+set_target_properties(evacsim PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")

@@ -1,0 +1,7 @@
+# Sweeps: start sampling, the worker-process runner, results.csv, the
+# summary and the paper's Table I.
+evacsim_library(evacsim_batch engine/batch
+  sweep.cc)
+target_link_libraries(evacsim_batch
+  PUBLIC evacsim_scene nlohmann_json::nlohmann_json
+  PRIVATE evacsim_common)

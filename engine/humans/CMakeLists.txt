@@ -1,0 +1,4 @@
+# The people being guided, behind the Human interface the trial loop talks to.
+evacsim_library(evacsim_humans engine/humans
+  cone_human.cc)
+target_link_libraries(evacsim_humans PUBLIC evacsim_common evacsim_world)

@@ -1,0 +1,58 @@
+#include "engine/humans/cone_human.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace evacsim::engine {
+
+void ConeHumanParams::Validate() const {
+  auto check = [](const char* name, double v, bool ok) {
+    if (!std::isfinite(v) || !ok) {
+      throw std::invalid_argument(std::string("human.") + name + " is invalid (got " +
+                                  std::to_string(v) + ")");
+    }
+  };
+  check("fov_deg", fov_deg, fov_deg > 0.0 && fov_deg <= 360.0);
+  check("range", range_m, range_m > 0.0);
+  check("speed", speed_mps, speed_mps >= 0.0);
+  check("stop_distance", stop_distance_m, stop_distance_m >= 0.0);
+  check("scan_rate", scan_rate_rps, scan_rate_rps >= 0.0);
+}
+
+ConeHuman::ConeHuman(const ConeHumanParams& params, const Pose2& start)
+    : params_(params), pose_(start) {
+  params_.Validate();
+}
+
+bool ConeHuman::Sees(const Eigen::Vector2d& target, const LineOfSight& los) const {
+  const Eigen::Vector2d d = target - pose_.position;
+  const double dist = d.norm();
+  if (dist > params_.range_m) return false;
+  if (dist > 1e-9) {
+    const double bearing = WrapAngle(Heading(d) - pose_.yaw);
+    if (std::abs(bearing) > 0.5 * DegToRad(params_.fov_deg)) return false;
+  }
+  return los(pose_.position, target);
+}
+
+void ConeHuman::Step(const Eigen::Vector2d& agent, const LineOfSight& los, const IsFree& free,
+                     double dt) {
+  saw_ = Sees(agent, los);
+  if (!saw_) {
+    pose_.yaw = WrapAngle(pose_.yaw + scan_sign_ * params_.scan_rate_rps * dt);
+    return;
+  }
+  const Eigen::Vector2d d = agent - pose_.position;
+  const double dist = d.norm();
+  const double bearing = Heading(d);
+  scan_sign_ = WrapAngle(bearing - pose_.yaw) >= 0.0 ? 1.0 : -1.0;
+  pose_.yaw = bearing;  // keeps the guide in the middle of the view
+  if (dist <= params_.stop_distance_m) return;
+  const double step_len = std::min(params_.speed_mps * dt, dist - params_.stop_distance_m);
+  const Eigen::Vector2d next = pose_.position + d / dist * step_len;
+  if (free(next)) pose_.position = next;
+}
+
+}  // namespace evacsim::engine

@@ -1,0 +1,402 @@
+#include "engine/maps/map_server.h"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+namespace evacsim::engine {
+
+namespace {
+
+namespace fs = std::filesystem;
+using guidance::OccupancyGrid;
+
+// Larger images are refused before anything is allocated for them.
+constexpr std::uint64_t kMaxPixels = std::uint64_t{1} << 30;
+// |yaw| up to this is taken as an unrotated map.
+constexpr double kYawTolerance = 1e-9;
+
+[[noreturn]] void Fail(const fs::path& file, const std::string& problem) {
+  throw MapError(file.string() + ": " + problem);
+}
+
+// `text` with anything unprintable escaped, short enough for a message.
+std::string Printable(const std::string& text, size_t max_chars = 40) {
+  std::string out;
+  for (size_t i = 0; i < text.size() && i < max_chars; ++i) {
+    const unsigned char ch = static_cast<unsigned char>(text[i]);
+    if (ch >= 0x20 && ch < 0x7f && ch != '\\') {
+      out += static_cast<char>(ch);
+    } else {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", ch);
+      out += buf;
+    }
+  }
+  if (text.size() > max_chars) out += "...";
+  return out;
+}
+
+// The whole file, or MapError "FILE: cannot read WHAT: errno text".
+std::string ReadFile(const fs::path& path, const char* what) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) Fail(path, std::string("cannot read ") + what + ": " + std::strerror(errno));
+  std::string data;
+  struct stat st {};
+  if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode)) data.reserve(static_cast<size_t>(st.st_size));
+  char buf[1 << 16];
+  for (;;) {
+    const ssize_t n = ::read(fd, buf, sizeof buf);
+    if (n == 0) break;
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      const int error = errno;
+      ::close(fd);
+      Fail(path, std::string("cannot read ") + what + ": " + std::strerror(error));
+    }
+    data.append(buf, static_cast<size_t>(n));
+  }
+  ::close(fd);
+  return data;
+}
+
+// ---------------------------------------------------------------- YAML
+
+enum class Mode { kTrinary, kScale, kRaw };
+
+struct MapYaml {
+  fs::path image;
+  double resolution = 0.0;
+  double origin_x = 0.0;
+  double origin_y = 0.0;
+  bool negate = false;
+  double occupied_thresh = 0.0;
+  double free_thresh = 0.0;
+  Mode mode = Mode::kTrinary;
+};
+
+class YamlReader {
+ public:
+  YamlReader(const fs::path& file, const YAML::Node& root) : file_(file), root_(root) {}
+
+  YAML::Node Required(const char* key) const {
+    const YAML::Node node = root_[key];
+    if (!node.IsDefined()) Fail(file_, "missing key '" + std::string(key) + "'");
+    if (node.IsNull()) Fail(file_, "'" + std::string(key) + "' has no value");
+    return node;
+  }
+
+  std::string String(const char* key) const {
+    const YAML::Node node = Required(key);
+    if (!node.IsScalar()) Fail(file_, "'" + std::string(key) + "' must be a string");
+    return node.Scalar();
+  }
+
+  double Number(const YAML::Node& node, const std::string& what) const {
+    if (!node.IsScalar()) Fail(file_, what + " must be a number");
+    try {
+      return node.as<double>();
+    } catch (const YAML::Exception&) {
+      Fail(file_, what + " must be a number, got '" + Printable(node.Scalar()) + "'");
+    }
+  }
+  double Number(const char* key) const {
+    return Number(Required(key), "'" + std::string(key) + "'");
+  }
+
+  bool Flag(const char* key) const {
+    const YAML::Node node = Required(key);
+    if (node.IsScalar()) {
+      // As nav2: an integer (non-zero is true), else a YAML boolean.
+      try {
+        return node.as<long long>() != 0;
+      } catch (const YAML::Exception&) {
+      }
+      try {
+        return node.as<bool>();
+      } catch (const YAML::Exception&) {
+      }
+    }
+    Fail(file_, "'" + std::string(key) + "' must be 0, 1, true or false, got '" +
+                    Printable(node.IsScalar() ? node.Scalar() : std::string("a collection")) + "'");
+  }
+
+ private:
+  const fs::path& file_;
+  const YAML::Node& root_;
+};
+
+std::string Shortest(double value) {
+  char buf[40];
+  for (int precision = 6; precision <= 17; ++precision) {
+    std::snprintf(buf, sizeof buf, "%.*g", precision, value);
+    if (std::strtod(buf, nullptr) == value) break;
+  }
+  return buf;
+}
+
+MapYaml ReadMapYaml(const fs::path& yaml_path) {
+  const std::string text = ReadFile(yaml_path, "map file");
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    std::string where;
+    if (!e.mark.is_null()) {
+      where = " at line " + std::to_string(e.mark.line + 1) + ", column " +
+              std::to_string(e.mark.column + 1);
+    }
+    Fail(yaml_path, "malformed YAML" + where + ": " + e.msg);
+  }
+  if (!root.IsMap()) {
+    Fail(yaml_path,
+         "not a map_server map: expected a mapping with image, resolution, origin, negate, "
+         "occupied_thresh and free_thresh");
+  }
+  const YamlReader reader(yaml_path, root);
+  MapYaml map;
+
+  const std::string image = reader.String("image");
+  if (image.empty()) Fail(yaml_path, "'image' is empty");
+  const fs::path image_path(image);
+  map.image = image_path.is_absolute() ? image_path : yaml_path.parent_path() / image_path;
+
+  map.resolution = reader.Number("resolution");
+  if (!(map.resolution > 0.0) || !std::isfinite(map.resolution)) {
+    Fail(yaml_path, "resolution must be a finite number > 0, got " + Shortest(map.resolution));
+  }
+
+  const YAML::Node origin = reader.Required("origin");
+  if (!origin.IsSequence() || origin.size() != 3) {
+    Fail(yaml_path, "'origin' must be [x, y, yaw]");
+  }
+  map.origin_x = reader.Number(origin[0], "origin x");
+  map.origin_y = reader.Number(origin[1], "origin y");
+  const double yaw = reader.Number(origin[2], "origin yaw");
+  if (!std::isfinite(map.origin_x) || !std::isfinite(map.origin_y) || !std::isfinite(yaw)) {
+    Fail(yaml_path, "'origin' must be finite");
+  }
+  if (std::abs(yaw) > kYawTolerance) {
+    Fail(yaml_path,
+         "rotated maps are not supported (origin yaw " + Shortest(yaw) + ", expected 0)");
+  }
+
+  map.negate = reader.Flag("negate");
+  map.occupied_thresh = reader.Number("occupied_thresh");
+  map.free_thresh = reader.Number("free_thresh");
+  const auto check_threshold = [&](const char* name, double value) {
+    if (!(value >= 0.0 && value <= 1.0)) {
+      Fail(yaml_path, std::string(name) + " must be in [0, 1], got " + Shortest(value));
+    }
+  };
+  check_threshold("occupied_thresh", map.occupied_thresh);
+  check_threshold("free_thresh", map.free_thresh);
+  if (!(map.free_thresh < map.occupied_thresh)) {
+    Fail(yaml_path, "free_thresh (" + Shortest(map.free_thresh) +
+                        ") must be less than occupied_thresh (" + Shortest(map.occupied_thresh) +
+                        ")");
+  }
+
+  const YAML::Node mode = root["mode"];
+  if (mode.IsDefined() && !mode.IsNull()) {
+    const std::string name = mode.IsScalar() ? mode.Scalar() : std::string("a collection");
+    if (name == "trinary") {
+      map.mode = Mode::kTrinary;
+    } else if (name == "scale") {
+      map.mode = Mode::kScale;
+    } else if (name == "raw") {
+      map.mode = Mode::kRaw;
+    } else {
+      Fail(yaml_path, "unknown mode '" + Printable(name) + "' (expected trinary, scale or raw)");
+    }
+  }
+  return map;
+}
+
+// ---------------------------------------------------------------- PGM
+
+struct Pgm {
+  int width = 0;
+  int height = 0;
+  int maxval = 0;
+  std::vector<std::uint16_t> pixels;  // row-major from the top row
+};
+
+bool IsSpace(char ch) {
+  return ch == ' ' || ch == '\t' || ch == '\n' || ch == '\r' || ch == '\v' || ch == '\f';
+}
+
+class PgmParser {
+ public:
+  PgmParser(const fs::path& file, const std::string& data) : file_(file), data_(data) {}
+
+  Pgm Parse() {
+    if (data_.size() < 2)
+      Fail(file_, "truncated header (" + std::to_string(data_.size()) + " bytes)");
+    const std::string magic = data_.substr(0, 2);
+    if (magic != "P5" && magic != "P2") {
+      Fail(file_, "bad magic number '" + Printable(magic) + "' (expected P5 or P2, a grey PGM)");
+    }
+    const bool binary = magic == "P5";
+    pos_ = 2;
+    if (pos_ < data_.size() && !IsSpace(data_[pos_]) && data_[pos_] != '#') {
+      Fail(file_, "bad magic number '" + Printable(data_.substr(0, 3)) +
+                      "' (expected P5 or P2, a grey PGM)");
+    }
+    Pgm pgm;
+    pgm.width = HeaderNumber("width", 1, 1 << 30);
+    pgm.height = HeaderNumber("height", 1, 1 << 30);
+    pgm.maxval = HeaderNumber("maxval", 1, 65535);
+    const std::uint64_t count = std::uint64_t(pgm.width) * std::uint64_t(pgm.height);
+    if (binary) {
+      // Exactly one whitespace character ends the header.
+      if (pos_ >= data_.size())
+        Fail(file_, "truncated image: 0 of " + std::to_string(count) + " pixels");
+      if (!IsSpace(data_[pos_])) Fail(file_, "malformed header: no whitespace after maxval");
+      ++pos_;
+      const std::uint64_t bytes_per_pixel = pgm.maxval > 255 ? 2 : 1;
+      const std::uint64_t available = (data_.size() - pos_) / bytes_per_pixel;
+      if (available < count) {
+        Fail(file_, "truncated image: " + std::to_string(available) + " of " +
+                        std::to_string(count) + " pixels");
+      }
+      CheckSize(pgm, count);
+      pgm.pixels.resize(count);
+      const auto* bytes = reinterpret_cast<const unsigned char*>(data_.data()) + pos_;
+      for (std::uint64_t i = 0; i < count; ++i) {
+        pgm.pixels[i] = bytes_per_pixel == 2
+                            ? static_cast<std::uint16_t>((bytes[2 * i] << 8) | bytes[2 * i + 1])
+                            : bytes[i];
+      }
+    } else {
+      CheckSize(pgm, count);
+      pgm.pixels.reserve(std::min<std::uint64_t>(count, data_.size() / 2 + 1));
+      for (std::uint64_t i = 0; i < count; ++i) {
+        SkipSpaceAndComments();
+        if (pos_ >= data_.size()) {
+          Fail(file_, "truncated image: " + std::to_string(i) + " of " + std::to_string(count) +
+                          " pixels");
+        }
+        const int value = Number("pixel " + std::to_string(i), 65535);
+        pgm.pixels.push_back(static_cast<std::uint16_t>(value));
+      }
+    }
+    for (std::uint64_t i = 0; i < count; ++i) {
+      if (pgm.pixels[i] > pgm.maxval) {
+        Fail(file_, "pixel value " + std::to_string(pgm.pixels[i]) + " at row " +
+                        std::to_string(i / pgm.width) + ", column " +
+                        std::to_string(i % pgm.width) + " exceeds maxval " +
+                        std::to_string(pgm.maxval));
+      }
+    }
+    return pgm;
+  }
+
+ private:
+  void SkipSpaceAndComments() {
+    while (pos_ < data_.size()) {
+      if (IsSpace(data_[pos_])) {
+        ++pos_;
+      } else if (data_[pos_] == '#') {
+        while (pos_ < data_.size() && data_[pos_] != '\n' && data_[pos_] != '\r') ++pos_;
+      } else {
+        break;
+      }
+    }
+  }
+
+  // A decimal number at pos_, at most `max`.
+  int Number(const std::string& what, int max) {
+    const size_t start = pos_;
+    long long value = 0;
+    while (pos_ < data_.size() && data_[pos_] >= '0' && data_[pos_] <= '9') {
+      value = value * 10 + (data_[pos_] - '0');
+      if (value > max) Fail(file_, what + " is too large (at most " + std::to_string(max) + ")");
+      ++pos_;
+    }
+    if (pos_ == start || (pos_ < data_.size() && !IsSpace(data_[pos_]) && data_[pos_] != '#')) {
+      size_t end = pos_;
+      while (end < data_.size() && !IsSpace(data_[end]) && end - start < 20) ++end;
+      Fail(file_, "malformed " + what + " '" + Printable(data_.substr(start, end - start)) +
+                      "' (expected a non-negative integer)");
+    }
+    return static_cast<int>(value);
+  }
+
+  int HeaderNumber(const char* what, int min, int max) {
+    const bool spaced = pos_ < data_.size() && (IsSpace(data_[pos_]) || data_[pos_] == '#');
+    SkipSpaceAndComments();
+    if (pos_ >= data_.size()) Fail(file_, std::string("truncated header: no ") + what);
+    if (!spaced) Fail(file_, std::string("malformed header: no whitespace before ") + what);
+    const int value = Number(what, max);
+    if (value < min) Fail(file_, std::string(what) + " must be at least " + std::to_string(min));
+    return value;
+  }
+
+  void CheckSize(const Pgm& pgm, std::uint64_t count) const {
+    if (count > kMaxPixels) {
+      Fail(file_, "image too large: " + std::to_string(pgm.width) + " x " +
+                      std::to_string(pgm.height) + " pixels");
+    }
+  }
+
+  const fs::path& file_;
+  const std::string& data_;
+  size_t pos_ = 0;
+};
+
+std::uint8_t Classify(const MapYaml& map, int maxval, std::uint16_t value) {
+  const double shade = double(value) / double(maxval);
+  if (map.mode == Mode::kRaw) {
+    const double percent = std::round(shade * 255.0);
+    if (percent > 100.0) return OccupancyGrid::kUnknown;
+    if (percent / 100.0 >= map.occupied_thresh) return OccupancyGrid::kOccupied;
+    if (percent / 100.0 <= map.free_thresh) return OccupancyGrid::kFree;
+    return OccupancyGrid::kUnknown;
+  }
+  const double occ = map.negate ? shade : 1.0 - shade;
+  if (map.occupied_thresh < occ) return OccupancyGrid::kOccupied;
+  if (occ < map.free_thresh) return OccupancyGrid::kFree;
+  return OccupancyGrid::kUnknown;
+}
+
+}  // namespace
+
+OccupancyGrid LoadMapServerMap(const fs::path& yaml_path) {
+  const MapYaml map = ReadMapYaml(yaml_path);
+  const std::string data = ReadFile(map.image, "image");
+  const Pgm pgm = PgmParser(map.image, data).Parse();
+
+  // The pixel -> cell lookup for every possible value.
+  std::vector<std::uint8_t> table(std::size_t(pgm.maxval) + 1);
+  for (int v = 0; v <= pgm.maxval; ++v) {
+    table[v] = Classify(map, pgm.maxval, static_cast<std::uint16_t>(v));
+  }
+
+  OccupancyGrid grid(pgm.width, pgm.height, map.resolution, {map.origin_x, map.origin_y},
+                     OccupancyGrid::kUnknown);
+  bool any_free = false;
+  for (int r = 0; r < pgm.height; ++r) {
+    const std::uint16_t* row = pgm.pixels.data() + std::size_t(r) * pgm.width;
+    const int y = pgm.height - 1 - r;
+    for (int c = 0; c < pgm.width; ++c) {
+      const std::uint8_t cell = table[row[c]];
+      grid.at(c, y) = cell;
+      any_free |= cell == OccupancyGrid::kFree;
+    }
+  }
+  if (!any_free) Fail(yaml_path, "map has no free cell (image " + map.image.string() + ")");
+  return grid;
+}
+
+}  // namespace evacsim::engine

@@ -1,0 +1,59 @@
+// Reads a ROS map_server map (a YAML file and its PGM image) into the
+// planner's grid, with the semantics of nav2_map_server's map_io (which keeps
+// those of ROS 1 map_server for grey images).
+//
+// YAML keys, as map_server requires them:
+//   image            the PGM, relative to the YAML's folder unless absolute
+//   resolution       metres per cell, finite and > 0
+//   origin           [x, y, yaw]: the map-frame pose of the lower-left pixel;
+//                    yaw must be 0 (|yaw| <= 1e-9 rad), since OccupancyGrid
+//                    cannot represent a rotated map
+//   negate           0/1 or false/true
+//   occupied_thresh  in [0, 1], greater than free_thresh
+//   free_thresh      in [0, 1]
+//   mode             optional: trinary (default), scale or raw
+// Other keys are ignored, as map_server ignores them.
+//
+// Images: binary (P5, 8-bit, or 16-bit big-endian when maxval > 255) and ASCII
+// (P2) PGM, with '#' comments in the header. Image row 0 is the top of the map
+// (the largest y): pixel (row r, column c) becomes grid cell (c, height-1-r).
+//
+// Cells, with shade = value / maxval:
+//   trinary, scale: occ = negate ? shade : 1 - shade; occ > occupied_thresh is
+//     kOccupied, occ < free_thresh is kFree, anything else kUnknown. (map_server
+//     scales the values in between to 1..99 in scale mode; the grid has no
+//     such values, and for an image without alpha the two modes agree on
+//     every free and occupied cell, so scale's in-between cells are kUnknown.)
+//   raw: the pixel is an occupancy percentage, v = round(255 * shade), and
+//     negate is ignored, as in nav2. v > 100 is kUnknown (map_server's -1);
+//     otherwise v >= 100 * occupied_thresh is kOccupied,
+//     v <= 100 * free_thresh is kFree, and the rest kUnknown. So 0 is always
+//     free and 100 always occupied.
+// Unknown cells stay kUnknown; the planner treats them as obstacles.
+//
+// Note the usual map_saver thresholds: an unknown pixel (205) has occ = 0.196,
+// so with free_thresh 0.25 (nav2's map_saver default) map_server reads it as
+// free, and with 0.196 (ROS 1's) as unknown.
+#pragma once
+
+#include <filesystem>
+#include <stdexcept>
+
+#include "guidance/mapping/occupancy_grid.h"
+
+namespace evacsim::engine {
+
+// A map that cannot be read. The message is one line, "FILE: problem", where
+// FILE is the YAML or the image path as given or resolved, e.g.
+// "maps/depot.yaml: unknown mode 'fancy' (expected trinary, scale or raw)".
+class MapError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Throws MapError for a missing or unreadable file, malformed YAML, a missing
+// or invalid key, an unknown mode, a bad PGM (magic number, header, truncated
+// raster, value above maxval) and a map with no free cell.
+guidance::OccupancyGrid LoadMapServerMap(const std::filesystem::path& yaml_path);
+
+}  // namespace evacsim::engine

@@ -1,0 +1,233 @@
+#include <string>
+
+#include "engine/common/read_file.h"
+#include "engine/common/yaml_reader.h"
+#include "engine/scene/scene.h"
+#include "engine/scene/trial_builder.h"
+
+namespace evacsim::engine {
+
+namespace fs = std::filesystem;
+
+const char* ToString(HumanModel model) {
+  switch (model) {
+    case HumanModel::kCone: return "cone";
+  }
+  return "unknown";
+}
+
+fs::path Scene::Resolve(const fs::path& path) const {
+  return path.is_absolute() ? path : base_dir / path;
+}
+
+namespace {
+
+// The longest trial a scene may ask for, in steps (RunTrial reserves them).
+constexpr double kMaxSteps = 1e7;
+
+void ReadWorld(const YamlReader& r, const Field& world_field, SceneWorld* world) {
+  r.CheckMap(world_field, "world", {"ellipses", "map", "mesh"});
+  if (const Field f = YamlReader::Get(world_field, "mesh")) {
+    r.Fail(f.line, "'world.mesh' is not supported yet; use 'world.map' or 'world.ellipses'");
+  }
+  if (const Field f = YamlReader::Get(world_field, "map")) {
+    if (YamlReader::Get(world_field, "ellipses")) {
+      r.Fail(f.line, "'world' takes either 'map' or 'ellipses', not both");
+    }
+    if (!f.node.IsScalar() || f.node.Scalar().empty()) {
+      r.Fail(f.line, "'world.map' must be the path of a map_server YAML");
+    }
+    world->kind = WorldKind::kMap;
+    world->map = f.node.Scalar();
+    world->map_line = f.line;
+    return;
+  }
+  const Field ellipses = r.Required(world_field, "ellipses", "world");
+  if (!ellipses.node.IsSequence() || ellipses.node.size() == 0) {
+    r.Fail(ellipses.line, "'world.ellipses' must be a non-empty list of {center, axes, angle_deg}");
+  }
+  world->kind = WorldKind::kEllipses;
+  world->ellipses.clear();
+  for (size_t i = 0; i < ellipses.node.size(); ++i) {
+    const Field e = YamlReader::Element(ellipses, i);
+    const std::string where = "world.ellipses[" + std::to_string(i) + "]";
+    r.CheckMap(e, where, {"center", "axes", "angle_deg"});
+    EllipseSpec spec;
+    spec.line = e.line;
+    spec.center = r.Vector(r.Required(e, "center", where), where + ".center", 2, "[x, y]");
+    const Field axes = r.Required(e, "axes", where);
+    spec.axes = r.Vector(axes, where + ".axes", 2, "[a, b]");
+    for (int k = 0; k < 2; ++k) {
+      if (!(spec.axes[k] > 0.0)) {
+        r.Fail(YamlReader::Element(axes, k).line, "'" + where +
+                                                      ".axes' must be two semi-axes > 0 (got " +
+                                                      YamlReader::Got(axes.node[k]) + ")");
+      }
+    }
+    if (const Field f = YamlReader::Get(e, "angle_deg")) {
+      spec.angle_deg = r.Number(f, where + ".angle_deg");
+    }
+    world->ellipses.push_back(spec);
+  }
+}
+
+Pose2 ReadPose(const YamlReader& r, const Field& f, const std::string& name) {
+  const Eigen::VectorXd v = r.Vector(f, name, 3, "[x, y, yaw]");
+  Pose2 pose;
+  pose.position = v.head<2>();
+  pose.yaw = v[2];
+  return pose;
+}
+
+void ReadGuidance(const YamlReader& r, const Field& map, SceneGuidance* g) {
+  r.CheckMap(
+      map, "guidance",
+      {"method", "viewpoint", "solver", "viewpoint_distance", "viewpoint_margin", "control_weight",
+       "lookahead", "beta", "c", "gamma", "steps", "horizon", "v_max", "omega_max", "a_max",
+       "alpha_max", "context_sum", "personal_space", "personal_space_weight"});
+  if (const Field f = YamlReader::Get(map, "method")) {
+    const std::string text = r.String(f, "guidance.method");
+    if (!ParseGuidanceMethod(text, &g->method)) {
+      r.Fail(f.line,
+             "'guidance.method' must be context, no-context or hand-off (got '" + text + "')");
+    }
+  }
+  if (const Field f = YamlReader::Get(map, "viewpoint")) {
+    const std::string text = r.String(f, "guidance.viewpoint");
+    if (text != "ahead" && text != "heading") {
+      r.Fail(f.line, "'guidance.viewpoint' must be ahead or heading (got '" + text + "')");
+    }
+    g->viewpoint_ahead = text == "ahead";
+  }
+  if (const Field f = YamlReader::Get(map, "solver")) {
+    const std::string text = r.String(f, "guidance.solver");
+    if (!ParseSolverKind(text, &g->solver)) {
+      r.Fail(f.line, "'guidance.solver' must be ipopt or structured (got '" + text + "')");
+    }
+  }
+  guidance::NmpcParams& p = g->nmpc;
+  const auto get = [&](const char* key, double* out, bool positive) {
+    if (const Field f = YamlReader::Get(map, key)) {
+      const std::string name = std::string("guidance.") + key;
+      *out = positive ? r.Positive(f, name) : r.NonNegative(f, name);
+    }
+  };
+  get("viewpoint_distance", &p.viewpoint_distance, false);
+  get("control_weight", &p.control_weight, false);
+  get("personal_space", &p.personal_space, false);
+  get("personal_space_weight", &p.personal_space_weight, false);
+  get("viewpoint_margin", &g->viewpoint_margin_m, false);
+  get("lookahead", &g->lookahead_m, true);
+  get("beta", &p.beta, false);
+  get("c", &p.c, false);
+  if (const Field f = YamlReader::Get(map, "gamma")) {
+    p.gamma = r.Number(f, "guidance.gamma", "in [0, 1]", [](double v) { return v >= 0 && v <= 1; });
+  }
+  if (const Field f = YamlReader::Get(map, "steps")) {
+    p.steps = r.Integer(f, "guidance.steps");
+    if (p.steps < 2)
+      r.Fail(f.line, "'guidance.steps' must be >= 2 (got " + YamlReader::Got(f.node) + ")");
+  }
+  get("horizon", &p.horizon_s, true);
+  get("v_max", &p.bounds.v_max, true);
+  get("omega_max", &p.bounds.omega_max, true);
+  get("a_max", &p.bounds.a_max, true);
+  get("alpha_max", &p.bounds.alpha_max, true);
+  get("context_sum", &g->context_sum, false);
+}
+
+void ReadHuman(const YamlReader& r, const Field& map, SceneHuman* h) {
+  r.CheckMap(map, "human", {"model", "fov_deg", "range", "speed", "stop_distance", "scan_rate"});
+  if (const Field f = YamlReader::Get(map, "model")) {
+    const std::string text = r.String(f, "human.model");
+    if (text == "vision" || text == "keys") {
+      r.Fail(f.line, "'human.model' " + text + " is not supported yet (only cone)");
+    }
+    if (text != "cone") r.Fail(f.line, "'human.model' must be cone (got '" + text + "')");
+    h->model = HumanModel::kCone;
+  }
+  ConeHumanParams& c = h->cone;
+  if (const Field f = YamlReader::Get(map, "fov_deg")) {
+    c.fov_deg =
+        r.Number(f, "human.fov_deg", "in (0, 360]", [](double v) { return v > 0 && v <= 360; });
+  }
+  if (const Field f = YamlReader::Get(map, "range")) c.range_m = r.Positive(f, "human.range");
+  if (const Field f = YamlReader::Get(map, "speed")) c.speed_mps = r.NonNegative(f, "human.speed");
+  if (const Field f = YamlReader::Get(map, "stop_distance")) {
+    c.stop_distance_m = r.NonNegative(f, "human.stop_distance");
+  }
+  if (const Field f = YamlReader::Get(map, "scan_rate")) {
+    c.scan_rate_rps = r.NonNegative(f, "human.scan_rate");
+  }
+}
+
+void ReadSim(const YamlReader& r, const Field& map, SceneSim* s) {
+  r.CheckMap(map, "sim", {"dt", "max_time", "stall_time", "seed"});
+  if (const Field f = YamlReader::Get(map, "dt")) s->dt_s = r.Positive(f, "sim.dt");
+  if (const Field f = YamlReader::Get(map, "max_time"))
+    s->max_time_s = r.Positive(f, "sim.max_time");
+  if (const Field f = YamlReader::Get(map, "stall_time")) {
+    s->stall_time_s = r.NonNegative(f, "sim.stall_time");
+  }
+  if (const Field f = YamlReader::Get(map, "seed")) s->seed = r.Unsigned(f, "sim.seed");
+  if (s->max_time_s / s->dt_s > kMaxSteps) {
+    r.Fail(map.line, "'sim.max_time' / 'sim.dt' must be at most " +
+                         std::to_string(static_cast<long>(kMaxSteps)) + " steps");
+  }
+}
+
+void ReadScene(const YamlReader& r, const YAML::Node& root_node, Scene* scene) {
+  if (root_node.IsNull()) r.Fail(0, "the scene is empty (expected world, goal and start)");
+  const Field root{root_node, 0, true};  // a missing top-level key has no line
+  r.CheckMap(root, "", {"world", "goal", "start", "guidance", "human", "sim"});
+  ReadWorld(r, r.Required(root, "world", ""), &scene->world);
+  const Field goal = r.Required(root, "goal", "");
+  scene->goal = r.Vector(goal, "goal", 2, "[x, y]");
+  scene->lines.goal = goal.line;
+  const Field start = r.Required(root, "start", "");
+  r.CheckMap(start, "start", {"human", "uav"});
+  const Field human = r.Required(start, "human", "start");
+  const Field uav = r.Required(start, "uav", "start");
+  scene->human_start = ReadPose(r, human, "start.human");
+  scene->uav_start = ReadPose(r, uav, "start.uav");
+  scene->lines.human_start = human.line;
+  scene->lines.uav_start = uav.line;
+  if (const Field f = YamlReader::Get(root, "guidance")) ReadGuidance(r, f, &scene->guidance);
+  if (const Field f = YamlReader::Get(root, "human")) ReadHuman(r, f, &scene->human);
+  if (const Field f = YamlReader::Get(root, "sim")) ReadSim(r, f, &scene->sim);
+}
+
+}  // namespace
+
+Scene ParseScene(const std::string& yaml, const fs::path& file, WorldModel* model) {
+  Scene scene;
+  scene.file = file.string();
+  const fs::path dir = file.parent_path();
+  std::error_code ec;
+  scene.base_dir = fs::absolute(dir.empty() ? fs::path(".") : dir, ec).lexically_normal();
+  if (ec) scene.base_dir = dir;
+  const YamlReader reader(scene.file,
+                          [](const std::string& message) { throw SceneError(message); });
+  const Field root = reader.Parse(yaml);
+  try {
+    ReadScene(reader, root.node, &scene);
+  } catch (const YAML::Exception& e) {  // not expected: the reader checks before converting
+    reader.Fail(e.mark.is_null() ? 0 : e.mark.line + 1, e.msg);
+  }
+  WorldModel built = BuildWorldModel(scene);
+  MakeTrialSetup(scene, built);  // the world-dependent checks
+  if (model) *model = std::move(built);
+  return scene;
+}
+
+Scene LoadScene(const fs::path& file, WorldModel* model) {
+  std::string text;
+  try {
+    text = ReadFile(file, "scene");
+  } catch (const FileError& e) {
+    throw SceneError(e.what());
+  }
+  return ParseScene(text, file, model);
+}
+
+}  // namespace evacsim::engine

@@ -1,0 +1,500 @@
+#include "guidance/mapping/offline_map.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <numeric>
+#include <sstream>
+#include <stdexcept>
+#include <unordered_map>
+
+#include "guidance/mapping/distance_transform.h"
+#include "guidance/mapping/ellipse_overlap.h"
+
+namespace evacsim::guidance {
+
+const char* ToString(RouteStatus status) {
+  switch (status) {
+    case RouteStatus::kOk: return "ok";
+    case RouteStatus::kStartOutsideMap: return "start_outside_map";
+    case RouteStatus::kStartBlocked: return "start_blocked";
+    case RouteStatus::kGoalOutsideMap: return "goal_outside_map";
+    case RouteStatus::kGoalBlocked: return "goal_blocked";
+    case RouteStatus::kUnreachable: return "unreachable";
+  }
+  return "unknown";
+}
+
+void OfflineMapParams::Validate() const {
+  auto check = [](const char* name, double v, bool ok) {
+    if (!std::isfinite(v) || !ok) {
+      std::ostringstream msg;
+      msg << "offline map parameter " << name << " is invalid (got " << v << ")";
+      throw std::invalid_argument(msg.str());
+    }
+  };
+  check("uav_radius", uav_radius_m, uav_radius_m >= 0.0);
+  check("cover.max_semi_axis", cover.max_semi_axis_m, cover.max_semi_axis_m > 0.0);
+  check("cover.coverage_goal", cover.coverage_goal,
+        cover.coverage_goal > 0.0 && cover.coverage_goal <= 1.0);
+  check("cover.min_seed_clearance", cover.min_seed_clearance_cells,
+        cover.min_seed_clearance_cells >= 1.0);
+  check("extra_node_depth", extra_node_depth, extra_node_depth >= 0.0);
+  check("narrow_penalty", narrow_penalty, narrow_penalty >= 0.0);
+  check("wide", wide_m, wide_m > 0.0);
+  check("turns.min_spur", turns.min_spur_m, turns.min_spur_m >= 0.0);
+  check("turns.min_bend_deg", turns.min_bend_deg, turns.min_bend_deg > 0.0);
+  check("turns.simplify", turns.simplify_m, turns.simplify_m > 0.0);
+}
+
+namespace {
+
+int Find(std::vector<int>& parent, int i) {
+  while (parent[i] != i) i = parent[i] = parent[parent[i]];
+  return i;
+}
+
+}  // namespace
+
+OfflineMap::OfflineMap(const OccupancyGrid& grid, const OfflineMapParams& params)
+    : grid_(grid), params_(params) {
+  params_.Validate();
+  if (!(grid_.resolution > 0.0) || grid_.width <= 0 || grid_.height <= 0 ||
+      grid_.cells.size() != size_t(grid_.width) * grid_.height) {
+    throw std::invalid_argument("offline map: the grid is empty or malformed");
+  }
+  const int w = grid_.width, h = grid_.height;
+  const size_t n = size_t(w) * h;
+
+  // 1. Inflate: a cell is blocked when its centre is within the UAV radius of
+  // an occupied or unknown cell centre.
+  std::vector<bool> obstacle(n);
+  for (size_t i = 0; i < n; ++i) obstacle[i] = grid_.cells[i] != OccupancyGrid::kFree;
+  const std::vector<double> to_obstacle = DistanceToSites(obstacle, w, h);
+  blocked_.resize(n);
+  const double radius_cells = params_.uav_radius_m / grid_.resolution;
+  for (size_t i = 0; i < n; ++i) blocked_[i] = obstacle[i] || to_obstacle[i] <= radius_cells;
+  if (std::find(blocked_.begin(), blocked_.end(), false) == blocked_.end()) {
+    throw std::invalid_argument(
+        "offline map: no free cell is left after inflating by the UAV radius");
+  }
+  // The outside of the map counts as blocked too: the clearance is capped by
+  // the distance to the border.
+  clearance_ = DistanceToSites(blocked_, w, h);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const double border = std::min({x + 1.0, y + 1.0, double(w - x), double(h - y)});
+      double& c = clearance_[size_t(y) * w + x];
+      c = std::min(c, border);
+    }
+  }
+
+  // The 4-connected free regions, so that a query never joins an end to an
+  // ellipse it cannot reach (a sealed pocket too small for an ellipse).
+  free_component_.assign(n, -1);
+  std::vector<size_t> stack;
+  for (size_t seed = 0, label = 0; seed < n; ++seed) {
+    if (blocked_[seed] || free_component_[seed] >= 0) continue;
+    free_component_[seed] = int(label);
+    stack.assign(1, seed);
+    while (!stack.empty()) {
+      const size_t i = stack.back();
+      stack.pop_back();
+      const int x = int(i % w), y = int(i / w);
+      const int nx[4] = {x + 1, x - 1, x, x}, ny[4] = {y, y, y + 1, y - 1};
+      for (int k = 0; k < 4; ++k) {
+        if (!grid_.InBounds(nx[k], ny[k])) continue;
+        const size_t j = size_t(ny[k]) * w + nx[k];
+        if (!blocked_[j] && free_component_[j] < 0)
+          free_component_[j] = int(label), stack.push_back(j);
+      }
+    }
+    ++label;
+  }
+
+  // 2. Free space as ellipses.
+  Cover cover = CoverFreeSpace(grid_, blocked_, clearance_, params_.cover);
+  ellipses_ = std::move(cover.ellipses);
+  owner_ = std::move(cover.owner);
+  coverage_ = cover.coverage;
+  for (const Ellipse& e : ellipses_) {
+    const Eigen::Vector2i c = grid_.CellOf(e.center);
+    ellipse_component_.push_back(free_component_[size_t(c.y()) * w + c.x()]);
+    const Eigen::Vector2d eig =
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(e.shape).eigenvalues();
+    reach_.push_back(1.0 / std::sqrt(eig.minCoeff()));
+    width_.push_back(1.0 / std::sqrt(eig.maxCoeff()));
+  }
+
+  // 3. Overlaps (Gilitschenski-Hanebeck). Components by union-find over all
+  // overlapping pairs. A pair gets its own node (its deepest common point)
+  // unless a node kept already lies in both ellipses: that node serves the
+  // pair. Deepest pairs first. Every overlapping pair so has a node inside
+  // both of its ellipses, which keeps the graph exactly as connected as the
+  // overlaps, while rooms covered by many mutually overlapping ellipses get
+  // a few nodes instead of one per pair (thousands on depot).
+  const int m = int(ellipses_.size());
+  std::vector<int> parent(m);
+  std::iota(parent.begin(), parent.end(), 0);
+  std::vector<RouteNode> pairs;
+  // The overlaps of ellipse i with every earlier one.
+  auto add_overlaps = [&](int i) {
+    for (int j = 0; j < i; ++j) {
+      if ((ellipses_[i].center - ellipses_[j].center).norm() > reach_[i] + reach_[j]) continue;
+      const Overlap o = TestOverlap(ellipses_[j], ellipses_[i]);
+      if (!o.overlaps) continue;
+      parent[Find(parent, i)] = Find(parent, j);
+      pairs.push_back({o.point, j, i, o.depth});
+    }
+  };
+  for (int i = 0; i < m; ++i) add_overlaps(i);
+  // Repair: two 4-adjacent covered cells whose ellipses are apart in the
+  // overlap graph get a small ellipse spanning both cells. It lies inside
+  // their two free squares and holds both centres, so it joins the two.
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const int p = owner_[size_t(y) * w + x];
+      if (p < 0) continue;
+      for (const auto& [dx, dy] : {std::pair{1, 0}, std::pair{0, 1}}) {
+        if (!grid_.InBounds(x + dx, y + dy)) continue;
+        const int q = owner_[size_t(y + dy) * w + x + dx];
+        if (q < 0 || Find(parent, p) == Find(parent, q)) continue;
+        const Eigen::Vector2d a = grid_.CellCenter(x, y), b = grid_.CellCenter(x + dx, y + dy);
+        ellipses_.push_back(EllipseFromAxes(0.5 * (a + b), 0.6 * grid_.resolution,
+                                            0.3 * grid_.resolution, dy ? M_PI / 2 : 0.0));
+        reach_.push_back(0.6 * grid_.resolution);
+        width_.push_back(0.3 * grid_.resolution);
+        ellipse_component_.push_back(free_component_[size_t(y) * w + x]);
+        parent.push_back(int(parent.size()));
+        add_overlaps(int(ellipses_.size()) - 1);
+      }
+    }
+  }
+  const int m_all = int(ellipses_.size());
+  neighbours_.assign(m_all, {});
+  for (const RouteNode& pair : pairs) {
+    neighbours_[pair.ellipse_a].push_back({pair.ellipse_b, pair.position});
+    neighbours_[pair.ellipse_b].push_back({pair.ellipse_a, pair.position});
+  }
+  std::stable_sort(pairs.begin(), pairs.end(),
+                   [](const RouteNode& a, const RouteNode& b) { return a.depth > b.depth; });
+  std::vector<std::vector<int>> members(m_all);  // kept nodes inside each ellipse
+  std::vector<int> joined(m_all);                // union-find over the kept nodes
+  std::iota(joined.begin(), joined.end(), 0);
+  auto keep = [&](const RouteNode& pair) {
+    const int k = int(nodes_.size());
+    nodes_.push_back(pair);
+    for (int e : EllipsesHolding(pair.position)) {
+      members[e].push_back(k);
+      joined[Find(joined, e)] = Find(joined, pair.ellipse_a);
+    }
+  };
+  auto served = [&](const RouteNode& pair) {
+    const auto& in_a = members[pair.ellipse_a];
+    return std::any_of(in_a.begin(), in_a.end(), [&](int k) {
+      return ellipses_[pair.ellipse_b].Contains(nodes_[k].position);
+    });
+  };
+  // First a spanning forest, deepest pairs first; then the deep pairs that are
+  // not served yet. On depot (402 ellipses, 5 434 overlapping pairs) that is
+  // 1 029 nodes, and routes 1.8 % longer than with a node for every pair,
+  // against 268 nodes and 22 % longer for the forest alone (README).
+  for (const RouteNode& pair : pairs) {
+    if (Find(joined, pair.ellipse_a) != Find(joined, pair.ellipse_b)) keep(pair);
+  }
+  for (const RouteNode& pair : pairs) {
+    if (!served(pair) && pair.depth >= params_.extra_node_depth) keep(pair);
+  }
+  component_.resize(m_all);
+  std::vector<int> label(m_all, -1);
+  for (int i = 0; i < m_all; ++i) {
+    int& l = label[Find(parent, i)];
+    if (l < 0) l = components_++;
+    component_[i] = l;
+  }
+
+  // 4. Edges join nodes that lie in a common ellipse (the segment between
+  // them is inside it, so free), through the widest such ellipse.
+  // Floyd-Warshall on the costs alone, which vectorises; paths are read back
+  // through the adjacency at query time.
+  const int v = int(nodes_.size());
+  dist_.assign(size_t(v) * v, std::numeric_limits<float>::infinity());
+  for (int k = 0; k < v; ++k) dist_[size_t(k) * v + k] = 0.0f;
+  std::unordered_map<std::uint64_t, int> edge_of;  // node pair -> edge
+  for (int e = 0; e < m_all; ++e) {
+    const std::vector<int>& mem = members[e];
+    const double narrowness = 1.0 - std::min(width_[e], params_.wide_m) / params_.wide_m;
+    for (size_t a = 0; a < mem.size(); ++a) {
+      for (size_t b = a + 1; b < mem.size(); ++b) {
+        const int p = std::min(mem[a], mem[b]), q = std::max(mem[a], mem[b]);
+        const double length = (nodes_[p].position - nodes_[q].position).norm();
+        const double cost = length * (1.0 + params_.narrow_penalty * narrowness);
+        const auto [it, fresh] =
+            edge_of.try_emplace(std::uint64_t(p) << 32 | q, int(edges_.size()));
+        if (fresh) {
+          edges_.push_back({p, q, e, length, cost});
+        } else if (cost < edges_[it->second].cost ||
+                   (cost == edges_[it->second].cost &&
+                    width_[e] > width_[edges_[it->second].ellipse])) {
+          edges_[it->second].ellipse = e;
+          edges_[it->second].cost = cost;
+        }
+      }
+    }
+  }
+  adjacency_.assign(v, {});
+  for (int i = 0; i < int(edges_.size()); ++i) {
+    const RouteEdge& edge = edges_[i];
+    dist_[size_t(edge.from) * v + edge.to] = dist_[size_t(edge.to) * v + edge.from] =
+        float(edge.cost);
+    adjacency_[edge.from].push_back(i);
+    adjacency_[edge.to].push_back(i);
+  }
+  members_ = std::move(members);
+  for (int k = 0; k < v; ++k) {
+    const float* dk = &dist_[size_t(k) * v];
+    for (int i = 0; i < v; ++i) {
+      const float dik = dist_[size_t(i) * v + k];
+      if (std::isinf(dik)) continue;
+      float* di = &dist_[size_t(i) * v];
+      for (int j = 0; j < v; ++j) di[j] = std::min(di[j], dik + dk[j]);
+    }
+  }
+
+  // 5. Turning points.
+  turns_ = FindTurningPoints(grid_, blocked_, clearance_, params_.turns);
+}
+
+bool OfflineMap::BlockedAt(const Eigen::Vector2d& p) const {
+  const Eigen::Vector2i c = grid_.CellOf(p);
+  return !grid_.InBounds(c.x(), c.y()) || Blocked(c.x(), c.y());
+}
+
+std::vector<int> OfflineMap::EllipsesHolding(const Eigen::Vector2d& p) const {
+  std::vector<int> out;
+  for (int e = 0; e < int(ellipses_.size()); ++e) {
+    if ((p - ellipses_[e].center).norm() <= reach_[e] && ellipses_[e].Contains(p)) out.push_back(e);
+  }
+  return out;
+}
+
+RouteStatus OfflineMap::CheckEnd(const Eigen::Vector2d& p, bool is_start,
+                                 std::string* message) const {
+  const char* what = is_start ? "start" : "goal";
+  std::ostringstream msg;
+  msg << what << " (" << p.x() << ", " << p.y() << ")";
+  const Eigen::Vector2i c = grid_.CellOf(p);
+  if (!p.allFinite() || !grid_.InBounds(c.x(), c.y())) {
+    *message = msg.str() + " is outside the map";
+    return is_start ? RouteStatus::kStartOutsideMap : RouteStatus::kGoalOutsideMap;
+  }
+  if (Blocked(c.x(), c.y())) {
+    *message = msg.str() + (grid_.at(c.x(), c.y()) == OccupancyGrid::kFree
+                                ? " is within the UAV radius of an obstacle"
+                                : " is inside an obstacle");
+    return is_start ? RouteStatus::kStartBlocked : RouteStatus::kGoalBlocked;
+  }
+  return RouteStatus::kOk;
+}
+
+RouteQuery OfflineMap::Query(const Eigen::Vector2d& start, const Eigen::Vector2d& goal) const {
+  RouteQuery q;
+  if ((q.status = CheckEnd(start, true, &q.message)) != RouteStatus::kOk) return q;
+  if ((q.status = CheckEnd(goal, false, &q.message)) != RouteStatus::kOk) return q;
+  q.status = RouteStatus::kUnreachable;
+  std::ostringstream unreachable;
+  unreachable << "goal (" << goal.x() << ", " << goal.y() << ") cannot be reached from start ("
+              << start.x() << ", " << start.y() << ")";
+  q.message = unreachable.str();
+  auto region = [&](const Eigen::Vector2d& p) {
+    const Eigen::Vector2i c = grid_.CellOf(p);
+    return free_component_[size_t(c.y()) * grid_.width + c.x()];
+  };
+  if (region(start) != region(goal)) return q;
+  // A free cell in a thin sliver along a wall may lie in no ellipse: it is
+  // then joined through the ellipse of its own free region it is nearest to
+  // inside (lowest level).
+  auto holders = [&](const Eigen::Vector2d& p) {
+    std::vector<int> h = EllipsesHolding(p);
+    if (!h.empty()) return h;
+    int best = -1;
+    for (int e = 0; e < int(ellipses_.size()); ++e) {
+      if (ellipse_component_[e] != region(p)) continue;
+      if (best < 0 || ellipses_[e].Level(p) < ellipses_[best].Level(p)) best = e;
+    }
+    if (best >= 0) h.push_back(best);
+    return h;
+  };
+  const std::vector<int> s_holders = holders(start), g_holders = holders(goal);
+  if (s_holders.empty() || g_holders.empty()) return q;
+  // Legs: ellipse i and its end, waypoint i; widened and written to q at the end.
+  std::vector<int> leg_ellipse;
+  std::vector<Eigen::Vector2d> waypoint;
+  const auto finish = [&]() {
+    WidenLegs(start, &leg_ellipse, &waypoint);
+    for (size_t k = 0; k < leg_ellipse.size(); ++k) {
+      q.route.ellipses.push_back(ellipses_[leg_ellipse[k]]);
+      q.route.waypoints.push_back(waypoint[k]);
+    }
+    q.status = RouteStatus::kOk;
+    q.message.clear();
+    q.length_m = 0.0;
+    Eigen::Vector2d from = start;
+    for (const Eigen::Vector2d& w : waypoint) q.length_m += (w - from).norm(), from = w;
+    return q;
+  };
+  for (int e : s_holders) {
+    if (std::find(g_holders.begin(), g_holders.end(), e) != g_holders.end()) {
+      leg_ellipse = {e};
+      waypoint = {goal};
+      return finish();
+    }
+  }
+  const int v = int(nodes_.size());
+  // The nodes each end can reach: those inside an ellipse holding it, and
+  // those inside a neighbour of such an ellipse, through the pair's deepest
+  // point. The graph keeps no node for most shallow pairs, and without the
+  // second kind a query between neighbouring ellipses could detour to a
+  // distant node.
+  struct Entry {
+    int node;
+    double cost;   // from the end to the node
+    int ellipse;   // the leg's ellipse at the end
+    int via = -1;  // the neighbour, if through one
+    Eigen::Vector2d via_point = Eigen::Vector2d::Zero();
+  };
+  auto entries = [&](const Eigen::Vector2d& p, const std::vector<int>& hs) {
+    std::vector<Entry> best_of(v, Entry{-1, std::numeric_limits<double>::infinity(), -1});
+    for (int e : hs) {
+      for (int k : members_[e]) {
+        const double c = (nodes_[k].position - p).norm();
+        if (c < best_of[k].cost) best_of[k] = {k, c, e};
+      }
+      for (const auto& [n, point] : neighbours_[e]) {
+        const double to_point = (point - p).norm();
+        for (int k : members_[n]) {
+          const double c = to_point + (nodes_[k].position - point).norm();
+          if (c < best_of[k].cost) best_of[k] = {k, c, e, n, point};
+        }
+      }
+    }
+    std::vector<Entry> out;
+    for (const Entry& en : best_of) {
+      if (en.node >= 0) out.push_back(en);
+    }
+    return out;
+  };
+  const std::vector<Entry> from_start = entries(start, s_holders),
+                           to_goal = entries(goal, g_holders);
+  double best = std::numeric_limits<double>::infinity();
+  const Entry* bs = nullptr;
+  const Entry* bg = nullptr;
+  for (const Entry& es : from_start) {
+    for (const Entry& eg : to_goal) {
+      const float d = dist_[size_t(es.node) * v + eg.node];
+      if (std::isinf(d)) continue;
+      const double total = es.cost + d + eg.cost;
+      if (total < best) best = total, bs = &es, bg = &eg;
+    }
+  }
+  const int bu = bs ? bs->node : -1, bw = bg ? bg->node : -1;
+  // Two legs through the deepest common point of an ellipse holding the
+  // start and one holding the goal, if they overlap: the graph keeps no node
+  // for most shallow pairs, and without this a query between neighbouring
+  // ellipses could detour to a distant node.
+  int direct_a = -1, direct_b = -1;
+  Eigen::Vector2d direct_point;
+  for (int e1 : s_holders) {
+    for (int e2 : g_holders) {
+      const Overlap o = TestOverlap(ellipses_[e1], ellipses_[e2]);
+      if (!o.overlaps) continue;
+      const double total = (o.point - start).norm() + (goal - o.point).norm();
+      if (total < best) best = total, direct_a = e1, direct_b = e2, direct_point = o.point;
+    }
+  }
+  if (direct_a >= 0) {
+    leg_ellipse = {direct_a, direct_b};
+    waypoint = {direct_point, goal};
+    return finish();
+  }
+  if (bu < 0) return q;
+
+  // Legs: start -> u -> ... -> w -> goal, each inside one ellipse that holds
+  // both of its ends; waypoint i ends leg i. The next hop toward w is the
+  // neighbour on a shortest path, found by the edge that is tight.
+  leg_ellipse = {bs->ellipse};
+  if (bs->via >= 0) {
+    waypoint.push_back(bs->via_point);
+    leg_ellipse.push_back(bs->via);
+  }
+  waypoint.push_back(nodes_[bu].position);
+  for (int at = bu; at != bw;) {
+    const float remaining = dist_[size_t(at) * v + bw];
+    int hop = -1, hop_edge = -1;
+    float slack = std::numeric_limits<float>::infinity();
+    for (int ei : adjacency_[at]) {
+      const RouteEdge& edge = edges_[ei];
+      const int other = edge.from == at ? edge.to : edge.from;
+      const float s = float(edge.cost) + dist_[size_t(other) * v + bw] - remaining;
+      if (s < slack) slack = s, hop = other, hop_edge = ei;
+    }
+    leg_ellipse.push_back(edges_[hop_edge].ellipse);
+    waypoint.push_back(nodes_[hop].position);
+    at = hop;
+  }
+  if (bg->via >= 0) {
+    leg_ellipse.push_back(bg->via);
+    waypoint.push_back(bg->via_point);
+  }
+  leg_ellipse.push_back(bg->ellipse);
+  waypoint.push_back(goal);
+  return finish();
+}
+
+void OfflineMap::WidenLegs(const Eigen::Vector2d& start, std::vector<int>* leg_ellipse,
+                           std::vector<Eigen::Vector2d>* waypoint) const {
+  // The graph's edge ellipse is merely the first that holds both nodes, often
+  // a sliver along a wall (0.1 m wide in a 3 m corridor), and the NMPC may
+  // only fly inside the leg's ellipse: in a sliver it cannot move aside to the
+  // person's viewpoint. Each leg instead takes the widest ellipse (largest
+  // minor semi-axis) holding both of its ends, which holds the whole segment
+  // as the ellipse is convex; the shared waypoints keep consecutive legs
+  // overlapping. A leg whose ellipse also holds the next leg's end absorbs
+  // that leg: the segment is still inside it, and the route gets shorter.
+  std::vector<int> legs;
+  std::vector<Eigen::Vector2d> points;
+  std::vector<int> from_holders = EllipsesHolding(start);
+  for (size_t k = 0; k < waypoint->size(); ++k) {
+    const std::vector<int> to_holders = EllipsesHolding((*waypoint)[k]);
+    int widest = (*leg_ellipse)[k];
+    for (int e : to_holders) {
+      if (width_[e] > width_[widest] &&
+          std::find(from_holders.begin(), from_holders.end(), e) != from_holders.end()) {
+        widest = e;
+      }
+    }
+    if (!legs.empty() && ellipses_[legs.back()].Contains((*waypoint)[k]) &&
+        width_[legs.back()] >= width_[widest]) {
+      points.back() = (*waypoint)[k];  // the previous leg reaches this end too
+    } else {
+      legs.push_back(widest);
+      points.push_back((*waypoint)[k]);
+    }
+    from_holders = to_holders;
+  }
+  *leg_ellipse = std::move(legs);
+  *waypoint = std::move(points);
+}
+
+double OfflineMap::ContextSum(const Eigen::Vector2d& p, double radius,
+                              const double (&weights)[4]) const {
+  double sum = 0.0;
+  for (const TurningPoint& t : turns_) {
+    if ((t.position - p).norm() <= radius) sum += ContextWeight(t.type, weights);
+  }
+  return sum;
+}
+
+}  // namespace evacsim::guidance

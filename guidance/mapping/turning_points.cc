@@ -1,0 +1,344 @@
+#include "guidance/mapping/turning_points.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+namespace evacsim::guidance {
+
+const char* ToString(TurnType type) {
+  switch (type) {
+    case TurnType::kQuarter: return "quarter";
+    case TurnType::kT: return "T";
+    case TurnType::kCross: return "cross";
+    case TurnType::kOther: return "other";
+  }
+  return "other";
+}
+
+double ContextWeight(TurnType type, const double (&p)[4]) {
+  return p[static_cast<int>(type)];
+}
+
+namespace {
+
+// The 8 neighbours in the circular order P2..P9 of Zhang & Suen (north first,
+// clockwise), as (dx, dy) with y up.
+constexpr int kDx[8] = {0, 1, 1, 1, 0, -1, -1, -1};
+constexpr int kDy[8] = {1, 1, 0, -1, -1, -1, 0, 1};
+
+class Skeleton {
+ public:
+  Skeleton(int w, int h, std::vector<char> on) : w_(w), h_(h), on_(std::move(on)) {}
+  bool On(int x, int y) const { return x >= 0 && y >= 0 && x < w_ && y < h_ && on_[Idx(x, y)]; }
+  size_t Idx(int x, int y) const { return size_t(y) * w_ + x; }
+  void Set(int x, int y, bool v) { on_[Idx(x, y)] = v; }
+  int width() const { return w_; }
+  int height() const { return h_; }
+
+  int Neighbours(int x, int y) const {
+    int n = 0;
+    for (int k = 0; k < 8; ++k) n += On(x + kDx[k], y + kDy[k]);
+    return n;
+  }
+  // 0 -> 1 transitions around the pixel: 1 at an end or on a line, >= 3 at
+  // a junction.
+  int Crossings(int x, int y) const {
+    int c = 0;
+    for (int k = 0; k < 8; ++k) {
+      c += !On(x + kDx[k], y + kDy[k]) && On(x + kDx[(k + 1) % 8], y + kDy[(k + 1) % 8]);
+    }
+    return c;
+  }
+
+  // Zhang-Suen thinning ("A fast parallel algorithm for thinning digital
+  // patterns", CACM 1984). Only pixels next to an off pixel can change, so
+  // each pass looks at those alone: the border, then the neighbours of what
+  // the previous pass removed.
+  void Thin() {
+    std::vector<size_t> live, remove;
+    std::vector<char> queued(on_.size(), 0);
+    auto enqueue = [&](int x, int y) {
+      if (!On(x, y)) return;
+      const size_t i = Idx(x, y);
+      if (!queued[i]) queued[i] = 1, live.push_back(i);
+    };
+    for (int y = 0; y < h_; ++y) {
+      for (int x = 0; x < w_; ++x) {
+        if (On(x, y) && Neighbours(x, y) < 8) enqueue(x, y);
+      }
+    }
+    for (bool changed = true; changed;) {
+      changed = false;
+      for (int pass = 0; pass < 2; ++pass) {
+        remove.clear();
+        for (size_t i : live) {
+          if (!on_[i]) continue;
+          const int x = int(i % w_), y = int(i / w_);
+          const int b = Neighbours(x, y);
+          if (b < 2 || b > 6 || Crossings(x, y) != 1) continue;
+          const bool n = On(x, y + 1), e = On(x + 1, y), s = On(x, y - 1), wv = On(x - 1, y);
+          const bool ok =
+              pass == 0 ? !(n && e && s) && !(e && s && wv) : !(n && e && wv) && !(n && s && wv);
+          if (ok) remove.push_back(i);
+        }
+        for (size_t i : remove) on_[i] = 0;
+        changed = changed || !remove.empty();
+        // The next candidates: what is still on of the old ones (they may
+        // become removable later) and the neighbours of the removed pixels.
+        std::vector<size_t> old;
+        old.swap(live);
+        std::fill(queued.begin(), queued.end(), 0);
+        for (size_t i : old) enqueue(int(i % w_), int(i / w_));
+        for (size_t i : remove) {
+          for (int k = 0; k < 8; ++k) enqueue(int(i % w_) + kDx[k], int(i / w_) + kDy[k]);
+        }
+      }
+    }
+  }
+
+ private:
+  int w_, h_;
+  std::vector<char> on_;
+};
+
+struct Node {
+  std::vector<size_t> pixels;
+  bool junction = false;
+};
+
+struct Branch {
+  int a = -1, b = -1;          // node indices
+  std::vector<size_t> pixels;  // from a to b, end nodes excluded
+  bool alive = true;
+};
+
+int Find(std::vector<int>& parent, int i) {
+  while (parent[i] != i) i = parent[i] = parent[parent[i]];
+  return i;
+}
+
+// Indices of the Douglas-Peucker simplification of pts.
+void Simplify(const std::vector<Eigen::Vector2d>& pts, int i0, int i1, double tol,
+              std::vector<int>* keep) {
+  double worst = -1.0;
+  int at = -1;
+  const Eigen::Vector2d d = pts[i1] - pts[i0];
+  const double len = d.norm();
+  for (int i = i0 + 1; i < i1; ++i) {
+    const Eigen::Vector2d q = pts[i] - pts[i0];
+    const double dist = len > 1e-12 ? std::abs(d.x() * q.y() - d.y() * q.x()) / len : q.norm();
+    if (dist > worst) worst = dist, at = i;
+  }
+  if (at >= 0 && worst > tol) {
+    Simplify(pts, i0, at, tol, keep);
+    keep->push_back(at);
+    Simplify(pts, at, i1, tol, keep);
+  }
+}
+
+}  // namespace
+
+std::vector<TurningPoint> FindTurningPoints(const OccupancyGrid& g,
+                                            const std::vector<bool>& blocked,
+                                            const std::vector<double>& clearance,
+                                            const TurnParams& params) {
+  std::vector<char> on(blocked.size());
+  for (size_t i = 0; i < blocked.size(); ++i) on[i] = !blocked[i];
+  Skeleton sk(g.width, g.height, std::move(on));
+  sk.Thin();
+
+  // Nodes: 8-connected clusters of junction pixels, and single end pixels.
+  std::vector<int> node_of(blocked.size(), -1);
+  std::vector<Node> nodes;
+  for (int y = 0; y < g.height; ++y) {
+    for (int x = 0; x < g.width; ++x) {
+      if (!sk.On(x, y) || node_of[sk.Idx(x, y)] >= 0) continue;
+      const int c = sk.Crossings(x, y);
+      const int nb = sk.Neighbours(x, y);
+      if (c >= 3) {
+        Node node;
+        node.junction = true;
+        std::vector<Eigen::Vector2i> stack = {{x, y}};
+        node_of[sk.Idx(x, y)] = int(nodes.size());
+        while (!stack.empty()) {
+          const Eigen::Vector2i p = stack.back();
+          stack.pop_back();
+          node.pixels.push_back(sk.Idx(p.x(), p.y()));
+          for (int k = 0; k < 8; ++k) {
+            const int qx = p.x() + kDx[k], qy = p.y() + kDy[k];
+            if (sk.On(qx, qy) && node_of[sk.Idx(qx, qy)] < 0 && sk.Crossings(qx, qy) >= 3) {
+              node_of[sk.Idx(qx, qy)] = int(nodes.size());
+              stack.push_back({qx, qy});
+            }
+          }
+        }
+        nodes.push_back(std::move(node));
+      } else if (nb <= 1) {
+        node_of[sk.Idx(x, y)] = int(nodes.size());
+        nodes.push_back({{sk.Idx(x, y)}, false});
+      }
+    }
+  }
+
+  // Branches: walk from every node pixel along unvisited line pixels.
+  std::vector<char> visited(blocked.size(), 0);
+  std::vector<Branch> branches;
+  for (int n = 0; n < int(nodes.size()); ++n) {
+    for (size_t start : nodes[n].pixels) {
+      const int sx = int(start % g.width), sy = int(start / g.width);
+      for (int k = 0; k < 8; ++k) {
+        int x = sx + kDx[k], y = sy + kDy[k];
+        if (!sk.On(x, y)) continue;
+        size_t i = sk.Idx(x, y);
+        if (node_of[i] == n || visited[i]) continue;
+        Branch br;
+        br.a = n;
+        int px = sx, py = sy;
+        while (node_of[i] < 0 && !visited[i]) {
+          visited[i] = 1;
+          br.pixels.push_back(i);
+          int nx = -1, ny = -1;
+          // Prefer 4-neighbours, so that staircases are walked in order.
+          for (int pass = 0; pass < 2 && nx < 0; ++pass) {
+            for (int kk = pass; kk < 8; kk += 2) {
+              const int qx = x + kDx[kk], qy = y + kDy[kk];
+              if (!sk.On(qx, qy) || (qx == px && qy == py)) continue;
+              const size_t qi = sk.Idx(qx, qy);
+              if ((node_of[qi] >= 0 && node_of[qi] != n) || (node_of[qi] < 0 && !visited[qi]) ||
+                  (node_of[qi] == n && br.pixels.size() > 2)) {
+                nx = qx, ny = qy;
+                break;
+              }
+            }
+          }
+          if (nx < 0) break;  // a loop closed on itself, or a dead line
+          px = x, py = y, x = nx, y = ny;
+          i = sk.Idx(x, y);
+        }
+        br.b = node_of[i] >= 0 ? node_of[i] : -1;
+        if (br.b >= 0 && !(br.b == n && br.pixels.empty())) branches.push_back(std::move(br));
+      }
+    }
+  }
+
+  auto pos = [&](size_t i) { return g.CellCenter(int(i % g.width), int(i / g.width)); };
+  auto node_pos = [&](const Node& node) {
+    Eigen::Vector2d c = Eigen::Vector2d::Zero();
+    for (size_t i : node.pixels) c += pos(i);
+    return Eigen::Vector2d(c / double(node.pixels.size()));
+  };
+  auto node_clearance_m = [&](const Node& node) {
+    double c = 0.0;
+    for (size_t i : node.pixels) c = std::max(c, clearance[i]);
+    return c * g.resolution;
+  };
+  auto length_m = [&](const Branch& br) { return (br.pixels.size() + 1.0) * g.resolution; };
+
+  std::vector<int> degree(nodes.size());
+  auto recount = [&] {
+    std::fill(degree.begin(), degree.end(), 0);
+    for (const Branch& br : branches) {
+      if (!br.alive) continue;
+      ++degree[br.a];
+      ++degree[br.b];
+    }
+  };
+  // Prune short spurs (a branch to an end node), repeatedly.
+  for (bool pruned = true; pruned;) {
+    pruned = false;
+    recount();
+    for (Branch& br : branches) {
+      if (!br.alive) continue;
+      const bool a_end = !nodes[br.a].junction || degree[br.a] <= 1;
+      const bool b_end = !nodes[br.b].junction || degree[br.b] <= 1;
+      if (a_end == b_end) continue;  // an inner branch, or an isolated line
+      const Node& j = nodes[a_end ? br.b : br.a];
+      if (length_m(br) < std::max(params.min_spur_m, 2.0 * node_clearance_m(j))) {
+        br.alive = false;
+        pruned = true;
+        --degree[br.a];
+        --degree[br.b];
+      }
+    }
+  }
+  recount();
+
+  // Merge junctions joined by a branch shorter than the corridor there.
+  std::vector<int> parent(nodes.size());
+  std::iota(parent.begin(), parent.end(), 0);
+  std::vector<int> internal(nodes.size(), 0);
+  for (Branch& br : branches) {
+    if (!br.alive || degree[br.a] < 3 || degree[br.b] < 3) continue;
+    // The corridor width along the branch: a crossing's junction pixels sit
+    // where the clearance peaks (about sqrt(2) times the half width), which
+    // would merge neighbouring crossings of a grid of corridors.
+    double narrowest = std::numeric_limits<double>::infinity();
+    for (size_t i : br.pixels) narrowest = std::min(narrowest, clearance[i]);
+    const double reach = br.pixels.empty() ? 0.0 : 2.0 * narrowest * g.resolution;
+    if (length_m(br) < std::max(params.min_spur_m, reach)) {
+      const int ra = Find(parent, br.a), rb = Find(parent, br.b);
+      br.alive = false;
+      if (ra != rb) {
+        parent[rb] = ra;
+        internal[ra] += internal[rb];
+      }
+      internal[ra] += 2;  // the merged branch no longer leads anywhere
+    }
+  }
+  std::vector<int> group_degree(nodes.size(), 0);
+  std::vector<Eigen::Vector2d> group_sum(nodes.size(), Eigen::Vector2d::Zero());
+  std::vector<int> group_count(nodes.size(), 0);
+  for (int n = 0; n < int(nodes.size()); ++n) {
+    const int r = Find(parent, n);
+    group_degree[r] += degree[n];
+    if (degree[n] >= 3) group_sum[r] += node_pos(nodes[n]), ++group_count[r];
+  }
+
+  std::vector<TurningPoint> turns;
+  for (int n = 0; n < int(nodes.size()); ++n) {
+    if (Find(parent, n) != n || group_count[n] == 0) continue;
+    const int ways = group_degree[n] - internal[n] - 1;  // ways on, coming in by one branch
+    if (ways < 2) continue;
+    TurningPoint t;
+    t.position = group_sum[n] / group_count[n];
+    t.ways_on = ways;
+    t.type = ways == 2 ? TurnType::kT : ways == 3 ? TurnType::kCross : TurnType::kOther;
+    turns.push_back(t);
+  }
+
+  // Bends: vertices of each surviving branch's simplified polyline where the
+  // way turns by more than min_bend_deg, away from the branch's ends (those
+  // are junctions already).
+  const double cos_bend = std::cos(params.min_bend_deg * M_PI / 180.0);
+  for (const Branch& br : branches) {
+    if (!br.alive || br.pixels.size() < 3) continue;
+    std::vector<Eigen::Vector2d> pts;
+    pts.push_back(node_pos(nodes[br.a]));
+    for (size_t i : br.pixels) pts.push_back(pos(i));
+    pts.push_back(node_pos(nodes[br.b]));
+    std::vector<int> keep = {0};
+    Simplify(pts, 0, int(pts.size()) - 1, params.simplify_m, &keep);
+    keep.push_back(int(pts.size()) - 1);
+    for (size_t k = 1; k + 1 < keep.size(); ++k) {
+      const Eigen::Vector2d in = pts[keep[k]] - pts[keep[k - 1]];
+      const Eigen::Vector2d out = pts[keep[k + 1]] - pts[keep[k]];
+      const double reach = std::max(
+          params.min_spur_m,
+          clearance[br.pixels[std::min<size_t>(keep[k] - 1, br.pixels.size() - 1)]] * g.resolution);
+      if (in.norm() < reach || out.norm() < reach) continue;  // a wiggle, not a corner
+      if (in.normalized().dot(out.normalized()) < cos_bend) {
+        turns.push_back({pts[keep[k]], TurnType::kQuarter, 1});
+      }
+    }
+  }
+  // Deterministic order: by position.
+  std::sort(turns.begin(), turns.end(), [](const TurningPoint& a, const TurningPoint& b) {
+    return a.position.x() != b.position.x() ? a.position.x() < b.position.x()
+                                            : a.position.y() < b.position.y();
+  });
+  return turns;
+}
+
+}  // namespace evacsim::guidance

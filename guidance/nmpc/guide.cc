@@ -1,0 +1,196 @@
+#include "guidance/nmpc/guide.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "guidance/nmpc/warm_start.h"
+
+namespace evacsim::guidance {
+
+const char* ToString(CommandSource source) {
+  switch (source) {
+    case CommandSource::kPlan: return "plan";
+    case CommandSource::kFallbackPlan: return "fallback_plan";
+    case CommandSource::kBrake: return "brake";
+  }
+  return "unknown";
+}
+
+namespace {
+
+// NmpcProblem::ChooseSwitchStep, but for one case: when no knot of the
+// start reaches the next ellipse and the goal lies in it, within half the
+// horizon's flight at full speed, the last knot is held there. The warm start
+// of an agent pinned against its current ellipse's edge, with the goal and
+// the viewpoint just across in the next one, never enters the next ellipse,
+// so it would never be allowed to: it hovered there for good.
+int SwitchStep(const NmpcProblem& problem, const NmpcInput& input, const double* z_start) {
+  const int s = problem.ChooseSwitchStep(input.next, z_start);
+  if (s <= problem.steps() || !input.next.Contains(input.goal)) return s;
+  const NmpcParams& p = problem.params();
+  const double reach = 0.5 * p.bounds.v_max * p.horizon_s;
+  return (input.goal - input.initial.head<2>()).norm() <= reach ? problem.steps() : s;
+}
+
+// Where the agent would come to rest braking straight ahead at full
+// deceleration.
+Eigen::Vector2d RestPoint(const UnicycleBounds& b, const unicycle::State& w) {
+  const double v = std::max(0.0, w[unicycle::kV]);
+  const double stop = b.a_max > 0.0 ? v * v / (2.0 * b.a_max) : 0.0;
+  const double theta = w[unicycle::kTheta];
+  return w.head<2>() + stop * Eigen::Vector2d(std::cos(theta), std::sin(theta));
+}
+
+}  // namespace
+
+const NmpcInput& Guide::SetProblem(const NmpcInput& input) {
+  const int s = SwitchStep(problem_, input, start_.z.data());
+  // At s = 1 only knot 0 and the first midpoint are held in the current
+  // ellipse. Once the agent is inside the next one too, that first stretch
+  // may still leave the current ellipse (the agent at its edge, flying on
+  // into the next): the switch is complete, and the next ellipse holds it all.
+  if (s == 1 && input.next.Level(input.initial.head<2>()) < 1.0) {
+    switched_ = input;
+    switched_.current = input.next;
+    problem_.SetInput(switched_, problem_.steps() + 1);
+    return switched_;
+  }
+  problem_.SetInput(input, s);
+  return input;
+}
+
+Guide::Guide(const NmpcParams& params, std::unique_ptr<NmpcSolver> solver,
+             std::unique_ptr<NmpcSolver> fallback)
+    : problem_(params), solver_(std::move(solver)), fallback_(std::move(fallback)) {
+  if (!solver_) throw std::invalid_argument("Guide needs a solver");
+  results_[0].Resize(problem_);
+  results_[1].Resize(problem_);
+  start_.Resize(problem_);
+}
+
+void Guide::Reset() {
+  has_plan_ = false;
+  plan_age_s_ = 0.0;
+  stats_ = {};
+  command_ = {};
+}
+
+const GuideCommand& Guide::Step(const NmpcInput& given, double since_last_s) {
+  ++stats_.steps;
+  if (has_plan_) plan_age_s_ += std::isfinite(since_last_s) ? std::max(0.0, since_last_s) : 0.0;
+  const int slot = has_plan_ ? 1 - plan_ : plan_;
+
+  if (!CheckInput(given).empty()) {
+    ++stats_.invalid_inputs;
+    command_.status = SolveStatus::kInvalidInput;
+  } else {
+    // An agent outside its current ellipse (it flew a fallback plan across
+    // an ellipse switch) has no feasible plan: the first stretch of the
+    // horizon must lie in that ellipse. The ellipse is grown about its
+    // centre, for this solve only, until it holds the agent and the point
+    // where the agent would stop braking straight ahead (at levels 0.99 and
+    // 0.9: room to brake a little short of full); holding the agent alone
+    // leaves no plan when it flies outward. The knots from the switch step on
+    // are held in the next ellipse as given, which leads the agent back into
+    // the map's free space. An agent inside is never grown for: the switch
+    // step lets it fly on into the next ellipse, and a grown ellipse reaches
+    // past the map's free space (the UAV flew into walls when it was).
+    const double level = given.current.Level(given.initial.head<2>());
+    const bool regrow = level > 1.0;
+    if (regrow) {
+      const double rest = given.current.Level(RestPoint(problem_.params().bounds, given.initial));
+      adjusted_ = given;
+      adjusted_.current.shape /= std::max(level / kRegrowLevel, rest / kRestLevel);
+      ++stats_.regrown;
+    }
+    const NmpcInput& input = regrow ? adjusted_ : given;
+    if (has_plan_ && warm_start_) {
+      ShiftIterate(problem_, results_[plan_].iterate, plan_age_s_, input.initial, &start_);
+      // Multipliers belong to one ellipse assignment and one viewpoint rule;
+      // after a change of either, the shifted ones mislead more than help.
+      const NmpcInput& last = problem_.input();
+      if (last.human_lost != input.human_lost || last.current.center != input.current.center ||
+          last.next.center != input.next.center) {
+        start_.has_duals = false;
+      }
+    } else {
+      ColdStart(problem_, input.initial, &start_);
+    }
+    const NmpcInput& posed = SetProblem(input);
+    SolveResult& result = results_[slot];
+    solver_->Solve(problem_, start_, &result);
+    ++stats_.solves;
+    // A solve after a failed one reports the time and iterations of both, so
+    // that the period's figures are what it cost.
+    const auto solve_again = [&](NmpcSolver& solver) {
+      const double before_ms = result.solve_ms;
+      const int before_iterations = result.iterations;
+      solver.Solve(problem_, start_, &result);
+      result.solve_ms += before_ms;
+      result.iterations += before_iterations;
+    };
+    if (!IsUsable(result.status) && fallback_) {
+      // The same problem from the same start: what the primary could not
+      // solve, not an easier problem, so that the count is of its failures.
+      solve_again(*fallback_);
+      ++stats_.solver_fallbacks;
+    }
+    if (!IsUsable(result.status) && start_.has_duals) {
+      // A safety net: a warm start far from the new solution (the person
+      // turned, sight was regained) can stall the solver where a cold start
+      // converges. It did not fire in the benchmark (README). It is left to
+      // the fallback backend when there is one: the primary failed here.
+      ColdStart(problem_, posed.initial, &start_);
+      SetProblem(posed);
+      solve_again(fallback_ ? *fallback_ : *solver_);
+      ++stats_.cold_retries;
+    }
+    last_ = slot;
+    command_.status = result.status;
+  }
+
+  if (IsUsable(command_.status)) {
+    plan_ = slot;
+    has_plan_ = true;
+    plan_age_s_ = 0.0;
+    command_.source = CommandSource::kPlan;
+  } else {
+    ++stats_.fallbacks;
+    const double horizon = problem_.params().horizon_s;
+    if (has_plan_ && plan_age_s_ < horizon - problem_.params().step_s()) {
+      command_.source = CommandSource::kFallbackPlan;
+    } else {
+      has_plan_ = false;
+      ++stats_.brakes;
+      command_.source = CommandSource::kBrake;
+      Brake(given.initial);
+    }
+  }
+  command_.control = ControlAt(0.0);
+  return command_;
+}
+
+void Guide::Brake(const unicycle::State& w) {
+  // Take out speed and turn rate over about half a second, within the bounds.
+  constexpr double kBrakeTime = 0.5;
+  const UnicycleBounds& b = problem_.params().bounds;
+  brake_.setZero();
+  if (!w.allFinite()) return;
+  brake_[unicycle::kA] = std::clamp(-w[unicycle::kV] / kBrakeTime, -b.a_max, b.a_max);
+  brake_[unicycle::kAlpha] =
+      std::clamp(-w[unicycle::kOmega] / kBrakeTime, -b.alpha_max, b.alpha_max);
+}
+
+unicycle::Control Guide::ControlAt(double t) const {
+  if (command_.source == CommandSource::kBrake || !has_plan_) return brake_;
+  const SolveResult& plan = results_[plan_];
+  const int n = problem_.steps();
+  if (!std::isfinite(t)) t = 0.0;  // NaN would pass the clamp and index out of range
+  const double pos =
+      std::clamp((plan_age_s_ + t) / problem_.params().step_s(), 0.0, static_cast<double>(n));
+  const int j = std::min(static_cast<int>(pos), n - 1);
+  const double s = pos - j;
+  return (1.0 - s) * plan.controls.col(j) + s * plan.controls.col(j + 1);
+}
+
+}  // namespace evacsim::guidance

@@ -1,0 +1,2 @@
+target_sources(engine_tests PRIVATE
+  cone_human_test.cc)

@@ -1,0 +1,3 @@
+target_sources(engine_tests PRIVATE
+  map_generators_test.cc
+  map_server_test.cc)

@@ -1,0 +1,2 @@
+target_sources(engine_tests PRIVATE
+  scene_test.cc)

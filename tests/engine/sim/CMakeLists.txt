@@ -1,0 +1,5 @@
+target_sources(engine_tests PRIVATE
+  evaluation_test.cc
+  handoff_trial_test.cc
+  trajectory_log_test.cc
+  trial_test.cc)

@@ -1,0 +1,4 @@
+target_sources(engine_tests PRIVATE
+  geodesic_test.cc
+  grid_world_test.cc
+  world_scenes_test.cc)
