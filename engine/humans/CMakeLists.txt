@@ -1,4 +1,5 @@
 # The people being guided, behind the Human interface the trial loop talks to.
 evacsim_library(evacsim_humans engine/humans
-  cone_human.cc)
+  cone_human.cc
+  handoff_follower.cc)
 target_link_libraries(evacsim_humans PUBLIC evacsim_common evacsim_world)

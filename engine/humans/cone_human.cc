@@ -21,12 +21,12 @@ void ConeHumanParams::Validate() const {
   check("scan_rate", scan_rate_rps, scan_rate_rps >= 0.0);
 }
 
-ConeHuman::ConeHuman(const ConeHumanParams& params, const Pose2& start)
-    : params_(params), pose_(start) {
+ConeHuman::ConeHuman(const ConeHumanParams& params, const Pose2& start, const World& world)
+    : params_(params), world_(world), pose_(start) {
   params_.Validate();
 }
 
-bool ConeHuman::Sees(const Eigen::Vector2d& target, const LineOfSight& los) const {
+bool ConeHuman::Sees(const Eigen::Vector2d& target) const {
   const Eigen::Vector2d d = target - pose_.position;
   const double dist = d.norm();
   if (dist > params_.range_m) return false;
@@ -34,12 +34,11 @@ bool ConeHuman::Sees(const Eigen::Vector2d& target, const LineOfSight& los) cons
     const double bearing = WrapAngle(Heading(d) - pose_.yaw);
     if (std::abs(bearing) > 0.5 * DegToRad(params_.fov_deg)) return false;
   }
-  return los(pose_.position, target);
+  return world_.LineOfSight(pose_.position, target);
 }
 
-void ConeHuman::Step(const Eigen::Vector2d& agent, const LineOfSight& los, const IsFree& free,
-                     double dt) {
-  saw_ = Sees(agent, los);
+void ConeHuman::Step(const Eigen::Vector2d& agent, double dt) {
+  saw_ = Sees(agent);
   if (!saw_) {
     pose_.yaw = WrapAngle(pose_.yaw + scan_sign_ * params_.scan_rate_rps * dt);
     return;
@@ -52,7 +51,7 @@ void ConeHuman::Step(const Eigen::Vector2d& agent, const LineOfSight& los, const
   if (dist <= params_.stop_distance_m) return;
   const double step_len = std::min(params_.speed_mps * dt, dist - params_.stop_distance_m);
   const Eigen::Vector2d next = pose_.position + d / dist * step_len;
-  if (free(next)) pose_.position = next;
+  if (world_.IsFree(next)) pose_.position = next;
 }
 
 }  // namespace evacsim::engine

@@ -4,9 +4,10 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <functional>
 
 #include "engine/common/pose2.h"
+#include "engine/humans/human.h"
+#include "engine/world/world.h"
 
 namespace evacsim::engine {
 
@@ -20,23 +21,23 @@ struct ConeHumanParams {
   void Validate() const;  // throws std::invalid_argument naming the field
 };
 
-class ConeHuman {
+class ConeHuman : public Human {
  public:
-  using LineOfSight = std::function<bool(const Eigen::Vector2d&, const Eigen::Vector2d&)>;
-  using IsFree = std::function<bool(const Eigen::Vector2d&)>;
-
-  ConeHuman(const ConeHumanParams& params, const Pose2& start);
+  // The world decides what blocks sight and where the person can stand; it
+  // must outlive the human.
+  ConeHuman(const ConeHumanParams& params, const Pose2& start, const World& world);
 
   // In the cone (angle and range) and not occluded.
-  bool Sees(const Eigen::Vector2d& target, const LineOfSight& los) const;
+  bool Sees(const Eigen::Vector2d& target) const;
   // One step of dt seconds. A step into occupied space is not taken.
-  void Step(const Eigen::Vector2d& agent, const LineOfSight& los, const IsFree& free, double dt);
+  void Step(const Eigen::Vector2d& agent, double dt) override;
 
-  const Pose2& pose() const { return pose_; }
-  bool saw_agent() const { return saw_; }
+  const Pose2& pose() const override { return pose_; }
+  bool saw_agent() const override { return saw_; }
 
  private:
   ConeHumanParams params_;
+  const World& world_;
   Pose2 pose_;
   bool saw_ = false;
   double scan_sign_ = 1.0;  // turn toward where the agent was last seen

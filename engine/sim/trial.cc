@@ -107,7 +107,7 @@ std::optional<double> PathYawAhead(const std::vector<Eigen::Vector2d>& path,
   }
   const Eigen::Vector2d d = p - from;
   if (d.norm() < 1e-6) return std::nullopt;
-  return std::atan2(d.y(), d.x());
+  return Heading(d);
 }
 
 }  // namespace
@@ -115,20 +115,22 @@ std::optional<double> PathYawAhead(const std::vector<Eigen::Vector2d>& path,
 TrialResult RunTrial(const World& world, const guidance::Route& route, const TrialConfig& config,
                      GuideSolvers solvers, const StepObserver& observer) {
   config.Validate();
+  ConeHuman human(config.human, config.human_start, world);
+  return RunTrial(world, route, config, std::move(solvers), human, observer);
+}
+
+TrialResult RunTrial(const World& world, const guidance::Route& route, const TrialConfig& config,
+                     GuideSolvers solvers, Human& human, const StepObserver& observer) {
+  config.Validate();
   guidance::Guide guide(config.nmpc, std::move(solvers.primary), std::move(solvers.fallback));
   guide.set_warm_start(config.warm_start);
   guidance::RouteFollower follower(route, config.lookahead_m, config.nmpc.viewpoint_distance);
-  ConeHuman human(config.human, config.human_start);
-  const auto los = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-    return world.LineOfSight(a, b);
-  };
-  const auto free = [&](const Eigen::Vector2d& p) { return world.IsFree(p); };
 
   TrialResult result;
   const int max_steps = static_cast<int>(std::ceil(config.max_time_s / config.dt_s));
   result.steps.reserve(max_steps + 1);
   State uav = config.uav_start;
-  Pose2 last_seen = config.human_start;  // the pair starts together
+  Pose2 last_seen = human.pose();  // the pair starts together
   guidance::NmpcInput input;
   input.context_sum = config.context_sum;
   std::vector<Eigen::Vector2d> trail;  // UAV positions that had sight of the human
@@ -136,14 +138,14 @@ TrialResult RunTrial(const World& world, const guidance::Route& route, const Tri
   int visible_steps = 0;
   std::vector<Eigen::Vector2d> path = {config.uav_start.head<2>()};
   path.insert(path.end(), route.waypoints.begin(), route.waypoints.end());
-  Eigen::Vector2d still_at = config.human_start.position;  // where the human last settled
+  Eigen::Vector2d still_at = human.pose().position;  // where the human last settled
   double still_since = 0.0;
 
   for (int i = 0; i < max_steps; ++i) {
     TrialStep step;
     step.t = i * config.dt_s;
     // 1. Observe: the UAV sees the human with a clear line of sight.
-    step.uav_sees_human = los(uav.head<2>(), human.pose().position);
+    step.uav_sees_human = world.LineOfSight(uav.head<2>(), human.pose().position);
     if (step.uav_sees_human) {
       last_seen = human.pose();
       trail.push_back(uav.head<2>());
@@ -173,7 +175,7 @@ TrialResult RunTrial(const World& world, const guidance::Route& route, const Tri
     uav = guidance::unicycle::Rk4Step(uav, guide.ControlAt(0.0), guide.ControlAt(config.dt_s),
                                       config.dt_s);
     // 4. The human reacts to what it sees.
-    human.Step(uav.head<2>(), los, free, config.dt_s);
+    human.Step(uav.head<2>(), config.dt_s);
     // 5. Metrics.
     step.human = human.pose();
     step.uav = uav;

@@ -10,7 +10,9 @@
 #include <utility>
 #include <vector>
 
+#include "engine/common/pose2.h"
 #include "engine/humans/cone_human.h"
+#include "engine/humans/human.h"
 #include "engine/sim/solver_kind.h"
 #include "engine/world/world.h"
 #include "guidance/nmpc/guide.h"
@@ -96,6 +98,14 @@ struct GuideSolvers {
   std::unique_ptr<guidance::NmpcSolver> fallback;  // may be null
 };
 
+// Guides `human` along `route` until the person is within exit_radius_m of
+// the exit, stalls, or max_time_s passes. The loop knows the person only
+// through the Human interface; config.human and config.human_start are not
+// read here (they make the cone human of the overload below).
+TrialResult RunTrial(const World& world, const guidance::Route& route, const TrialConfig& config,
+                     GuideSolvers solvers, Human& human, const StepObserver& observer = {});
+// The same with the paper's cone human, made from config.human and
+// config.human_start.
 TrialResult RunTrial(const World& world, const guidance::Route& route, const TrialConfig& config,
                      GuideSolvers solvers, const StepObserver& observer = {});
 
