@@ -12,7 +12,9 @@
 
 #include "app/commands.h"
 #include "app/solver_option.h"
+#include "engine/batch/results_csv.h"
 #include "engine/batch/sweep.h"
+#include "engine/batch/sweep_summary.h"
 #include "engine/common/atomic_file.h"
 #include "engine/common/read_file.h"
 

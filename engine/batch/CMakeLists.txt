@@ -1,7 +1,11 @@
 # Sweeps: start sampling, the worker-process runner, results.csv, the
 # summary and the paper's Table I.
 evacsim_library(evacsim_batch engine/batch
-  sweep.cc)
+  paper_table1.cc
+  results_csv.cc
+  start_sampling.cc
+  sweep.cc
+  sweep_summary.cc)
 target_link_libraries(evacsim_batch
   PUBLIC evacsim_scene nlohmann_json::nlohmann_json
   PRIVATE evacsim_common)

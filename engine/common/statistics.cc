@@ -17,4 +17,11 @@ double Median(std::vector<double> v) {
   return Percentile(std::move(v), 0.5);
 }
 
+double Mean(const std::vector<double>& v) {
+  if (v.empty()) return 0.0;
+  double sum = 0.0;
+  for (double x : v) sum += x;
+  return sum / double(v.size());
+}
+
 }  // namespace evacsim::engine

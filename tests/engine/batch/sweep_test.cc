@@ -21,6 +21,8 @@
 #include <utility>
 #include <vector>
 
+#include "engine/batch/results_csv.h"
+#include "engine/batch/sweep_summary.h"
 #include "engine/common/statistics.h"
 #include "engine/scene/scene.h"
 #include "engine/scene/trial_builder.h"

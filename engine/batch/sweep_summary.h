@@ -1,0 +1,22 @@
+// What a sweep's rows come to per scene and method: summary.json and
+// table.md, the latter beside the paper's Table I.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "engine/batch/sweep.h"
+
+namespace evacsim::engine {
+
+// Per scene and method: the solver, trials, success rate, attention (mean,
+// median), TMT and tmt_ratio (mean, median, of the trials that reached the
+// exit), collisions, fallbacks, solver fallbacks, and the mean start distance
+// to the exit.
+nlohmann::ordered_json SweepSummary(const std::vector<TrialRow>& rows);
+// Table I's layout, ours beside the paper's (for the scenes simple, maze and
+// forest).
+std::string SweepTable(const std::vector<TrialRow>& rows);
+
+}  // namespace evacsim::engine
