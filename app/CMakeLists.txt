@@ -1,7 +1,10 @@
 # app: the evacsim command line.
 add_executable(evacsim
   main.cc
-  bench_command.cc
+  bench/bench_command.cc
+  bench/map_bench.cc
+  bench/mpc_bench.cc
+  bench/trials_bench.cc
   map_command.cc
   run_command.cc
   trials_command.cc)

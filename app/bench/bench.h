@@ -1,0 +1,13 @@
+// The benchmarks of `evacsim bench`, one file each.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace evacsim::app {
+
+// Each adds its subcommand to `bench`.
+void AddMpcBench(CLI::App* bench);     // mpc_bench.cc: the NMPC on a closed loop
+void AddMapBench(CLI::App* bench);     // map_bench.cc: offline-map builds and queries
+void AddTrialsBench(CLI::App* bench);  // trials_bench.cc: sweep throughput
+
+}  // namespace evacsim::app
