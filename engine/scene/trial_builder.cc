@@ -92,11 +92,11 @@ WorldModel BuildWorldModel(const Scene& scene) {
   return model;
 }
 
-TrialSetup MakeTrialSetup(const Scene& scene, const WorldModel& model) {
-  const Fail fail = SceneFail(scene);
-  TrialSetup setup;
-  static_cast<WorldModel&>(setup) = model;
-  TrialConfig& config = setup.config;
+namespace {
+
+// The trial's configuration and method from the scene's parameters.
+void ConfigureTrial(const Scene& scene, const Fail& fail, TrialSetup* setup) {
+  TrialConfig& config = setup->config;
   config.nmpc = scene.guidance.nmpc;
   config.lookahead_m = scene.guidance.lookahead_m;
   config.viewpoint_margin_m = scene.guidance.viewpoint_margin_m;
@@ -112,69 +112,90 @@ TrialSetup MakeTrialSetup(const Scene& scene, const WorldModel& model) {
   config.max_time_s = scene.sim.max_time_s;
   config.stall_time_s = scene.sim.stall_time_s;
   config.seed = scene.sim.seed;
-  setup.method = scene.guidance.method;
-  setup.handoff.speed_mps = scene.human.cone.speed_mps;
-  setup.handoff.dt_s = config.dt_s;
-  setup.handoff.max_time_s = config.max_time_s;
-  setup.handoff.exit_radius_m = config.exit_radius_m;
-  setup.handoff.seed = scene.sim.seed;
+  setup->method = scene.guidance.method;
+  setup->handoff.speed_mps = scene.human.cone.speed_mps;
+  setup->handoff.dt_s = config.dt_s;
+  setup->handoff.max_time_s = config.max_time_s;
+  setup->handoff.exit_radius_m = config.exit_radius_m;
+  setup->handoff.seed = scene.sim.seed;
   try {
     config.Validate();
   } catch (const std::invalid_argument& e) {
     throw fail(0, e.what());
   }
+}
 
+// The UAV's route and the person's waypoints over the offline map; with the
+// context method, the context sum of the map's turning points.
+void RouteOverMap(const Scene& scene, const std::shared_ptr<const guidance::OfflineMap>& map,
+                  const Fail& fail, TrialSetup* setup, std::vector<Eigen::Vector2d>* from_human) {
+  const auto route_from = [&](const Eigen::Vector2d& start, int start_line, const char* who) {
+    guidance::RouteQuery q = map->Query(start, scene.goal);
+    if (q.status != guidance::RouteStatus::kOk) {
+      // An unreachable goal names the goal's line, as in an ellipse world.
+      const bool goal_bad = q.status == guidance::RouteStatus::kGoalBlocked ||
+                            q.status == guidance::RouteStatus::kGoalOutsideMap ||
+                            q.status == guidance::RouteStatus::kUnreachable;
+      throw fail(goal_bad ? scene.lines.goal : start_line, std::string(who) + ": " + q.message);
+    }
+    return q.route;
+  };
+  setup->route = route_from(scene.uav_start.position, scene.lines.uav_start, "start.uav");
+  // The NMPC keeps the UAV inside the route's ellipses from the first step,
+  // so a start in the few percent of free space the cover leaves out (thin
+  // gaps along walls) has no feasible plan at all.
+  if (!setup->route.ellipses.front().Contains(scene.uav_start.position)) {
+    throw fail(scene.lines.uav_start,
+               "start.uav " + Format(scene.uav_start.position) +
+                   " is in no free-space ellipse of the offline map (too near an obstacle "
+                   "for the planner; move it toward the middle of the free space)");
+  }
+  *from_human =
+      route_from(scene.human_start.position, scene.lines.human_start, "start.human").waypoints;
+  if (scene.guidance.method == GuidanceMethod::kContext) {
+    setup->config.context_at = [map](const Eigen::Vector2d& p) {
+      return map->ContextSum(p, guidance::kContextRadiusM, guidance::kContextWeights);
+    };
+  }
+}
+
+// The same through the world's own ellipses, with the starts and the goal
+// checked to be in free space.
+void RouteOverEllipses(const Scene& scene, const WorldModel& model, const Fail& fail,
+                       TrialSetup* setup, std::vector<Eigen::Vector2d>* from_human) {
+  const auto require_free = [&](const Eigen::Vector2d& p, const char* name, int line) {
+    if (!model.world->IsFree(p)) {
+      throw fail(line, std::string(name) + " " + Format(p) +
+                           " is outside the free space (in no world ellipse)");
+    }
+  };
+  require_free(scene.uav_start.position, "start.uav", scene.lines.uav_start);
+  require_free(scene.human_start.position, "start.human", scene.lines.human_start);
+  require_free(scene.goal, "goal", scene.lines.goal);
+  const auto route_from = [&](const Eigen::Vector2d& start, const char* who) {
+    guidance::Route route;
+    if (!guidance::BuildEllipseRoute(model.ellipses, start, scene.goal, &route)) {
+      throw fail(scene.lines.goal, "goal " + Format(scene.goal) + " cannot be reached from " + who +
+                                       ": no chain of overlapping world ellipses joins them");
+    }
+    return route;
+  };
+  setup->route = route_from(scene.uav_start.position, "start.uav");
+  *from_human = route_from(scene.human_start.position, "start.human").waypoints;
+}
+
+}  // namespace
+
+TrialSetup MakeTrialSetup(const Scene& scene, const WorldModel& model) {
+  const Fail fail = SceneFail(scene);
+  TrialSetup setup;
+  static_cast<WorldModel&>(setup) = model;
+  ConfigureTrial(scene, fail, &setup);
   std::vector<Eigen::Vector2d> from_human;
-  if (const auto& map = model.map) {
-    const auto route_from = [&](const Eigen::Vector2d& start, int start_line, const char* who) {
-      guidance::RouteQuery q = map->Query(start, scene.goal);
-      if (q.status != guidance::RouteStatus::kOk) {
-        // An unreachable goal names the goal's line, as in an ellipse world.
-        const bool goal_bad = q.status == guidance::RouteStatus::kGoalBlocked ||
-                              q.status == guidance::RouteStatus::kGoalOutsideMap ||
-                              q.status == guidance::RouteStatus::kUnreachable;
-        throw fail(goal_bad ? scene.lines.goal : start_line, std::string(who) + ": " + q.message);
-      }
-      return q.route;
-    };
-    setup.route = route_from(scene.uav_start.position, scene.lines.uav_start, "start.uav");
-    // The NMPC keeps the UAV inside the route's ellipses from the first step,
-    // so a start in the few percent of free space the cover leaves out (thin
-    // gaps along walls) has no feasible plan at all.
-    if (!setup.route.ellipses.front().Contains(scene.uav_start.position)) {
-      throw fail(scene.lines.uav_start,
-                 "start.uav " + Format(scene.uav_start.position) +
-                     " is in no free-space ellipse of the offline map (too near an obstacle "
-                     "for the planner; move it toward the middle of the free space)");
-    }
-    from_human =
-        route_from(scene.human_start.position, scene.lines.human_start, "start.human").waypoints;
-    if (scene.guidance.method == GuidanceMethod::kContext) {
-      config.context_at = [map](const Eigen::Vector2d& p) {
-        return map->ContextSum(p, guidance::kContextRadiusM, guidance::kContextWeights);
-      };
-    }
+  if (model.map) {
+    RouteOverMap(scene, model.map, fail, &setup, &from_human);
   } else {
-    const auto require_free = [&](const Eigen::Vector2d& p, const char* name, int line) {
-      if (!model.world->IsFree(p)) {
-        throw fail(line, std::string(name) + " " + Format(p) +
-                             " is outside the free space (in no world ellipse)");
-      }
-    };
-    require_free(scene.uav_start.position, "start.uav", scene.lines.uav_start);
-    require_free(scene.human_start.position, "start.human", scene.lines.human_start);
-    require_free(scene.goal, "goal", scene.lines.goal);
-    const auto route_from = [&](const Eigen::Vector2d& start, const char* who) {
-      guidance::Route route;
-      if (!BuildEllipseRoute(model.ellipses, start, scene.goal, &route)) {
-        throw fail(scene.lines.goal, "goal " + Format(scene.goal) + " cannot be reached from " +
-                                         who +
-                                         ": no chain of overlapping world ellipses joins them");
-      }
-      return route;
-    };
-    setup.route = route_from(scene.uav_start.position, "start.uav");
-    from_human = route_from(scene.human_start.position, "start.human").waypoints;
+    RouteOverEllipses(scene, model, fail, &setup, &from_human);
   }
   setup.human_path = {scene.human_start.position};
   setup.human_path.insert(setup.human_path.end(), from_human.begin(), from_human.end());
