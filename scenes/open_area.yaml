@@ -1,4 +1,5 @@
-# open_area: the default scene of `evacsim run`.
+# open_area: the scene that documents every key (scenes/simple.yaml is the
+# default of `evacsim run`).
 #
 # An open hall of about 40 x 24 m (x to the east, y to the north, metres).
 # The person and the guiding UAV start together at the west side; the exit is
@@ -12,7 +13,9 @@
 # along the ellipse's own frame, turned by angle_deg (counter-clockwise,
 # degrees). Neighbouring ellipses must overlap: the route from the UAV start
 # to the goal is the chain of fewest overlapping ellipses, with one waypoint
-# inside each pair. Grid maps (map:) and meshes (mesh:) come later.
+# inside each pair. Instead of ellipses, a world can be a ROS map_server
+# grid map (map: PATH, relative to this file, as scenes/simple.yaml);
+# meshes (mesh:) come later.
 world:
   ellipses:
     - {center: [9.0, 12.0], axes: [10.0, 11.5], angle_deg: 0}   # west part

@@ -1,6 +1,6 @@
 // One closed-loop guided evacuation in a 2D world: each control period the
 // UAV observes, the guide plans, the UAV flies, the human reacts, and the
-// metrics take the step (DESIGN.md, "Layers").
+// metrics take the step (DESIGN.md, "The trial loop").
 #pragma once
 
 #include <Eigen/Core>
