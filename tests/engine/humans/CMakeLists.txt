@@ -1,2 +1,3 @@
 target_sources(engine_tests PRIVATE
-  cone_human_test.cc)
+  cone_human_test.cc
+  handoff_follower_test.cc)
