@@ -5,13 +5,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "engine/humans/cone_human.h"
+#include "engine/humans/handoff_follower.h"
 #include "engine/scene/scene.h"
 #include "engine/scene/trial_builder.h"
 #include "engine/sim/trajectory_log.h"
@@ -19,7 +20,9 @@
 #include "guidance/mapping/occupancy_grid.h"
 #include "guidance/mapping/offline_map.h"
 #include "guidance/nmpc/nmpc_solver.h"
+#include "guidance/solvers/interior_point_solver.h"
 #include "guidance/solvers/ipopt_solver.h"
+#include "tests/shared_data.h"
 #include "tests/temp_dir.h"
 
 namespace evacsim::engine {
@@ -49,6 +52,36 @@ TEST(Trial, GuidesThePersonAcrossTheOpenAreaToTheExit) {
   const std::string csv = FormatTrajectoryCsv(result.steps, setup.config.dt_s);
   const std::string last_row = csv.substr(csv.rfind('\n', csv.size() - 2) + 1);
   EXPECT_NEAR(std::stod(last_row), result.tmt_s, 1e-9);
+}
+
+// The loop knows the person only as a Human: a cone human made outside gives
+// the overload's trial step for step, and any other Human can be guided.
+TEST(Trial, GuidesTheHumanItIsGiven) {
+  const Scene scene = LoadScene(std::string(EVACSIM_SOURCE_DIR) + "/scenes/open_area.yaml");
+  const TrialSetup setup = MakeTrialSetup(scene);
+  const World& world = *setup.world;
+  const TrialResult made_inside =
+      RunTrial(world, setup.route, setup.config, guidance::MakeStructuredSolver());
+  ConeHuman cone(setup.config.human, setup.config.human_start, world);
+  const TrialResult given =
+      RunTrial(world, setup.route, setup.config, guidance::MakeStructuredSolver(), cone);
+  ASSERT_EQ(given.steps.size(), made_inside.steps.size());
+  for (size_t i = 0; i < given.steps.size(); ++i) {
+    ASSERT_EQ(given.steps[i].human.position, made_inside.steps[i].human.position) << i;
+    ASSERT_EQ(given.steps[i].uav, made_inside.steps[i].uav) << i;
+  }
+  EXPECT_EQ(cone.pose().position, given.steps.back().human.position);
+
+  // A person who walks the route and never looks at the UAV reaches the exit
+  // unseeing: the trial's attention is 0.
+  HandoffFollowerParams walker;
+  walker.noise_sigma_m = 0.0;
+  HandoffFollower follower(walker, setup.human_path, world);
+  const TrialResult unseeing =
+      RunTrial(world, setup.route, setup.config, guidance::MakeStructuredSolver(), follower);
+  EXPECT_TRUE(unseeing.reached);
+  EXPECT_EQ(unseeing.attention_rate, 0.0);
+  EXPECT_GE(unseeing.tmt_s, 28.0);  // 29 m at 1 m/s, less the exit radius
 }
 
 TEST(Trial, APersonWhoNeverMovesEndsTheTrialAsStalledAfterStallTime) {
@@ -136,9 +169,11 @@ namespace {
 
 // The closed loop on a real map: grid line of sight, the offline map's
 // route and turning points, collisions counted by the world.
-TEST(TrialOnMap, DepotGuidedRunReachesTheExitWithoutCollision) {
-  const Scene scene = ParseScene("world: {map: " + std::string(EVACSIM_SHARED_DIR) +
-                                     "/data/maps/depot.yaml}\n"
+TEST(TrialOnMapSharedData, DepotGuidedRunReachesTheExitWithoutCollision) {
+  const std::filesystem::path depot = testing::SharedData("maps/depot.yaml");
+  EVACSIM_REQUIRE_SHARED_DATA(depot);
+  const Scene scene = ParseScene("world: {map: " + depot.string() +
+                                     "}\n"
                                      "goal: [14.0, 3.0]\n"
                                      "start: {human: [3.0, 3.0, 0.0], uav: [4.5, 3.0, 0.0]}\n"
                                      "sim: {max_time: 60}\n",
@@ -229,8 +264,7 @@ TEST(TrialSightReach, FacingAWallOneAndAHalfMetresAheadTheReachIsOneMetre) {
   ASSERT_FALSE(reach.empty());
   ASSERT_TRUE(r.steps.front().uav_sees_human);
   EXPECT_NEAR(reach.front(), 1.0, 0.02);  // 1.5 m of clear sight less the 0.5 m margin
-  std::printf("[ figures  ] facing a wall 1.5 m ahead: reach %.4f m at the first step\n",
-              reach.front());
+  RecordProperty("first_step_reach_m", std::to_string(reach.front()));
   for (double v : reach) {
     EXPECT_GE(v, 0.0);
     EXPECT_LE(v, t.config.nmpc.viewpoint_distance);
@@ -288,20 +322,18 @@ TEST(TrialSightReach, ANegativeOrNanMarginIsRejectedNamingIt) {
   EXPECT_NO_THROW(zero.Validate());
 }
 
-// The committed simple and maze scenes, guided with context: they used to
-// stall at inner corners (the viewpoint inside a wall, legs in slivers along
-// the walls) until the 600 s cap.
+// The committed simple and maze scenes, guided with context, through their
+// inner corners (where a viewpoint inside a wall, or legs in slivers along the
+// walls, would hold the pair until the 600 s cap).
 void ExpectSceneReachesTheExit(const std::string& name) {
   const Scene scene = LoadScene(std::string(EVACSIM_SOURCE_DIR) + "/scenes/" + name + ".yaml");
   ASSERT_EQ(scene.guidance.method, GuidanceMethod::kContext);
   const TrialSetup setup = MakeTrialSetup(scene);
   ASSERT_TRUE(setup.config.context_at);
   const TrialResult r = RunTrial(*setup.world, setup.route, setup.config, PatientSolver());
-  std::printf(
-      "[ figures  ] %s: reached %d in %.1f s (cap %.0f s), attention %.3f, collisions %d, "
-      "brakes %d\n",
-      name.c_str(), r.reached, r.tmt_s, setup.config.max_time_s, r.attention_rate, r.collisions,
-      r.guide.brakes);
+  ::testing::Test::RecordProperty(name + "_tmt_s", std::to_string(r.tmt_s));
+  ::testing::Test::RecordProperty(name + "_attention_rate", std::to_string(r.attention_rate));
+  ::testing::Test::RecordProperty(name + "_brakes", r.guide.brakes);
   EXPECT_TRUE(r.reached) << name << ": tmt " << r.tmt_s;
   EXPECT_LT(r.tmt_s, setup.config.max_time_s);
   EXPECT_EQ(r.collisions, 0);
