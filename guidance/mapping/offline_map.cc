@@ -197,10 +197,10 @@ OfflineMap::OfflineMap(const OccupancyGrid& grid, const OfflineMapParams& params
       return ellipses_[pair.ellipse_b].Contains(nodes_[k].position);
     });
   };
-  // First a spanning forest, deepest pairs first; then the deep pairs that are
-  // not served yet. On depot (402 ellipses, 5 434 overlapping pairs) that is
-  // 1 029 nodes, and routes 1.8 % longer than with a node for every pair,
-  // against 268 nodes and 22 % longer for the forest alone (README).
+  // First a spanning forest, deepest pairs first, which keeps the graph as
+  // connected as the overlaps; then the deep pairs not served yet, which
+  // shorten the routes that the forest alone makes long, at a fraction of
+  // the nodes of one per pair (README, "The offline map").
   for (const RouteNode& pair : pairs) {
     if (Find(joined, pair.ellipse_a) != Find(joined, pair.ellipse_b)) keep(pair);
   }

@@ -23,7 +23,7 @@ namespace {
 // horizon's flight at full speed, the last knot is held there. The warm start
 // of an agent pinned against its current ellipse's edge, with the goal and
 // the viewpoint just across in the next one, never enters the next ellipse,
-// so it would never be allowed to: it hovered there for good.
+// so the switch step would never let it: it would hover there for good.
 int SwitchStep(const NmpcProblem& problem, const NmpcInput& input, const double* z_start) {
   const int s = problem.ChooseSwitchStep(input.next, z_start);
   if (s <= problem.steps() || !input.next.Contains(input.goal)) return s;
@@ -94,7 +94,7 @@ const GuideCommand& Guide::Step(const NmpcInput& given, double since_last_s) {
     // are held in the next ellipse as given, which leads the agent back into
     // the map's free space. An agent inside is never grown for: the switch
     // step lets it fly on into the next ellipse, and a grown ellipse reaches
-    // past the map's free space (the UAV flew into walls when it was).
+    // past the map's free space, where a plan in it can fly into walls.
     const double level = given.current.Level(given.initial.head<2>());
     const bool regrow = level > 1.0;
     if (regrow) {
@@ -138,8 +138,9 @@ const GuideCommand& Guide::Step(const NmpcInput& given, double since_last_s) {
     if (!IsUsable(result.status) && start_.has_duals) {
       // A safety net: a warm start far from the new solution (the person
       // turned, sight was regained) can stall the solver where a cold start
-      // converges. It did not fire in the benchmark (README). It is left to
-      // the fallback backend when there is one: the primary failed here.
+      // converges. It fires rarely (README, "The NMPC solvers and their
+      // benchmark"). It is left to the fallback backend when there is one:
+      // the primary failed here.
       ColdStart(problem_, posed.initial, &start_);
       SetProblem(posed);
       solve_again(fallback_ ? *fallback_ : *solver_);

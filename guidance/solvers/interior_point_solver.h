@@ -7,10 +7,9 @@
 
 namespace evacsim::guidance {
 
-// Settings of the structured backend (issue 5): a primal-dual interior-point
-// method whose Newton steps factor the KKT matrix stage by stage. The
-// tolerances mean what Ipopt's do, so that the two backends stop at the same
-// accuracy.
+// Settings of the structured backend: a primal-dual interior-point method
+// whose Newton steps factor the KKT matrix stage by stage. The tolerances
+// mean what Ipopt's do, so that the two backends stop at the same accuracy.
 struct StructuredSettings {
   double tol = 1e-5;              // overall (scaled) NLP error
   double acceptable_tol = 1e-4;   // reported as kAcceptable when tol is not reached

@@ -12,7 +12,7 @@
 namespace evacsim::guidance {
 
 // Settings of the Ipopt backend. The defaults are the measured best for
-// receding-horizon use (see README, "NMPC benchmark").
+// receding-horizon use (see README, "The NMPC solvers and their benchmark").
 struct IpoptSettings {
   double tol = 1e-5;             // overall NLP error
   double acceptable_tol = 1e-4;  // accepted after acceptable_iter iterations
