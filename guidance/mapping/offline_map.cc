@@ -12,6 +12,7 @@
 
 #include "guidance/mapping/distance_transform.h"
 #include "guidance/mapping/ellipse_overlap.h"
+#include "guidance/mapping/union_find.h"
 
 namespace evacsim::guidance {
 
@@ -48,15 +49,6 @@ void OfflineMapParams::Validate() const {
   check("turns.min_bend_deg", turns.min_bend_deg, turns.min_bend_deg > 0.0);
   check("turns.simplify", turns.simplify_m, turns.simplify_m > 0.0);
 }
-
-namespace {
-
-int Find(std::vector<int>& parent, int i) {
-  while (parent[i] != i) i = parent[i] = parent[parent[i]];
-  return i;
-}
-
-}  // namespace
 
 OfflineMap::OfflineMap(const OccupancyGrid& grid, const OfflineMapParams& params)
     : grid_(grid), params_(params) {
@@ -145,7 +137,7 @@ OfflineMap::OfflineMap(const OccupancyGrid& grid, const OfflineMapParams& params
       if ((ellipses_[i].center - ellipses_[j].center).norm() > reach_[i] + reach_[j]) continue;
       const Overlap o = TestOverlap(ellipses_[j], ellipses_[i]);
       if (!o.overlaps) continue;
-      parent[Find(parent, i)] = Find(parent, j);
+      parent[UnionFindRoot(parent, i)] = UnionFindRoot(parent, j);
       pairs.push_back({o.point, j, i, o.depth});
     }
   };
@@ -160,7 +152,7 @@ OfflineMap::OfflineMap(const OccupancyGrid& grid, const OfflineMapParams& params
       for (const auto& [dx, dy] : {std::pair{1, 0}, std::pair{0, 1}}) {
         if (!grid_.InBounds(x + dx, y + dy)) continue;
         const int q = owner_[size_t(y + dy) * w + x + dx];
-        if (q < 0 || Find(parent, p) == Find(parent, q)) continue;
+        if (q < 0 || UnionFindRoot(parent, p) == UnionFindRoot(parent, q)) continue;
         const Eigen::Vector2d a = grid_.CellCenter(x, y), b = grid_.CellCenter(x + dx, y + dy);
         ellipses_.push_back(EllipseFromAxes(0.5 * (a + b), 0.6 * grid_.resolution,
                                             0.3 * grid_.resolution, dy ? M_PI / 2 : 0.0));
@@ -188,7 +180,7 @@ OfflineMap::OfflineMap(const OccupancyGrid& grid, const OfflineMapParams& params
     nodes_.push_back(pair);
     for (int e : EllipsesHolding(pair.position)) {
       members[e].push_back(k);
-      joined[Find(joined, e)] = Find(joined, pair.ellipse_a);
+      joined[UnionFindRoot(joined, e)] = UnionFindRoot(joined, pair.ellipse_a);
     }
   };
   auto served = [&](const RouteNode& pair) {
@@ -202,7 +194,7 @@ OfflineMap::OfflineMap(const OccupancyGrid& grid, const OfflineMapParams& params
   // shorten the routes that the forest alone makes long, at a fraction of
   // the nodes of one per pair (README, "The offline map").
   for (const RouteNode& pair : pairs) {
-    if (Find(joined, pair.ellipse_a) != Find(joined, pair.ellipse_b)) keep(pair);
+    if (UnionFindRoot(joined, pair.ellipse_a) != UnionFindRoot(joined, pair.ellipse_b)) keep(pair);
   }
   for (const RouteNode& pair : pairs) {
     if (!served(pair) && pair.depth >= params_.extra_node_depth) keep(pair);
@@ -210,7 +202,7 @@ OfflineMap::OfflineMap(const OccupancyGrid& grid, const OfflineMapParams& params
   component_.resize(m_all);
   std::vector<int> label(m_all, -1);
   for (int i = 0; i < m_all; ++i) {
-    int& l = label[Find(parent, i)];
+    int& l = label[UnionFindRoot(parent, i)];
     if (l < 0) l = components_++;
     component_[i] = l;
   }

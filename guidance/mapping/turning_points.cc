@@ -5,6 +5,8 @@
 #include <limits>
 #include <numeric>
 
+#include "guidance/mapping/union_find.h"
+
 namespace evacsim::guidance {
 
 const char* ToString(TurnType type) {
@@ -113,11 +115,6 @@ struct Branch {
   std::vector<size_t> pixels;  // from a to b, end nodes excluded
   bool alive = true;
 };
-
-int Find(std::vector<int>& parent, int i) {
-  while (parent[i] != i) i = parent[i] = parent[parent[i]];
-  return i;
-}
 
 // Indices of the Douglas-Peucker simplification of pts.
 void Simplify(const std::vector<Eigen::Vector2d>& pts, int i0, int i1, double tol,
@@ -278,7 +275,7 @@ std::vector<TurningPoint> FindTurningPoints(const OccupancyGrid& g,
     for (size_t i : br.pixels) narrowest = std::min(narrowest, clearance[i]);
     const double reach = br.pixels.empty() ? 0.0 : 2.0 * narrowest * g.resolution;
     if (length_m(br) < std::max(params.min_spur_m, reach)) {
-      const int ra = Find(parent, br.a), rb = Find(parent, br.b);
+      const int ra = UnionFindRoot(parent, br.a), rb = UnionFindRoot(parent, br.b);
       br.alive = false;
       if (ra != rb) {
         parent[rb] = ra;
@@ -291,14 +288,14 @@ std::vector<TurningPoint> FindTurningPoints(const OccupancyGrid& g,
   std::vector<Eigen::Vector2d> group_sum(nodes.size(), Eigen::Vector2d::Zero());
   std::vector<int> group_count(nodes.size(), 0);
   for (int n = 0; n < int(nodes.size()); ++n) {
-    const int r = Find(parent, n);
+    const int r = UnionFindRoot(parent, n);
     group_degree[r] += degree[n];
     if (degree[n] >= 3) group_sum[r] += node_pos(nodes[n]), ++group_count[r];
   }
 
   std::vector<TurningPoint> turns;
   for (int n = 0; n < int(nodes.size()); ++n) {
-    if (Find(parent, n) != n || group_count[n] == 0) continue;
+    if (UnionFindRoot(parent, n) != n || group_count[n] == 0) continue;
     const int ways = group_degree[n] - internal[n] - 1;  // ways on, coming in by one branch
     if (ways < 2) continue;
     TurningPoint t;
