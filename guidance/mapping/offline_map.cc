@@ -3,12 +3,9 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
-#include <cstdint>
-#include <limits>
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
-#include <unordered_map>
 
 #include "guidance/mapping/distance_transform.h"
 #include "guidance/mapping/ellipse_overlap.h"
@@ -120,13 +117,8 @@ OfflineMap::OfflineMap(const OccupancyGrid& grid, const OfflineMapParams& params
     width_.push_back(1.0 / std::sqrt(eig.maxCoeff()));
   }
 
-  // 3. Overlaps (Gilitschenski-Hanebeck). Components by union-find over all
-  // overlapping pairs. A pair gets its own node (its deepest common point)
-  // unless a node kept already lies in both ellipses: that node serves the
-  // pair. Deepest pairs first. Every overlapping pair so has a node inside
-  // both of its ellipses, which keeps the graph exactly as connected as the
-  // overlaps, while rooms covered by many mutually overlapping ellipses get
-  // a few nodes instead of one per pair (thousands on depot).
+  // 3. Overlaps (Gilitschenski-Hanebeck), each with the pair's deepest
+  // common point. Components by union-find over all overlapping pairs.
   const int m = int(ellipses_.size());
   std::vector<int> parent(m);
   std::iota(parent.begin(), parent.end(), 0);
@@ -165,40 +157,6 @@ OfflineMap::OfflineMap(const OccupancyGrid& grid, const OfflineMapParams& params
     }
   }
   const int m_all = int(ellipses_.size());
-  neighbours_.assign(m_all, {});
-  for (const RouteNode& pair : pairs) {
-    neighbours_[pair.ellipse_a].push_back({pair.ellipse_b, pair.position});
-    neighbours_[pair.ellipse_b].push_back({pair.ellipse_a, pair.position});
-  }
-  std::stable_sort(pairs.begin(), pairs.end(),
-                   [](const RouteNode& a, const RouteNode& b) { return a.depth > b.depth; });
-  std::vector<std::vector<int>> members(m_all);  // kept nodes inside each ellipse
-  std::vector<int> joined(m_all);                // union-find over the kept nodes
-  std::iota(joined.begin(), joined.end(), 0);
-  auto keep = [&](const RouteNode& pair) {
-    const int k = int(nodes_.size());
-    nodes_.push_back(pair);
-    for (int e : EllipsesHolding(pair.position)) {
-      members[e].push_back(k);
-      joined[UnionFindRoot(joined, e)] = UnionFindRoot(joined, pair.ellipse_a);
-    }
-  };
-  auto served = [&](const RouteNode& pair) {
-    const auto& in_a = members[pair.ellipse_a];
-    return std::any_of(in_a.begin(), in_a.end(), [&](int k) {
-      return ellipses_[pair.ellipse_b].Contains(nodes_[k].position);
-    });
-  };
-  // First a spanning forest, deepest pairs first, which keeps the graph as
-  // connected as the overlaps; then the deep pairs not served yet, which
-  // shorten the routes that the forest alone makes long, at a fraction of
-  // the nodes of one per pair (README, "The offline map").
-  for (const RouteNode& pair : pairs) {
-    if (UnionFindRoot(joined, pair.ellipse_a) != UnionFindRoot(joined, pair.ellipse_b)) keep(pair);
-  }
-  for (const RouteNode& pair : pairs) {
-    if (!served(pair) && pair.depth >= params_.extra_node_depth) keep(pair);
-  }
   component_.resize(m_all);
   std::vector<int> label(m_all, -1);
   for (int i = 0; i < m_all; ++i) {
@@ -207,53 +165,9 @@ OfflineMap::OfflineMap(const OccupancyGrid& grid, const OfflineMapParams& params
     component_[i] = l;
   }
 
-  // 4. Edges join nodes that lie in a common ellipse (the segment between
-  // them is inside it, so free), through the widest such ellipse.
-  // Floyd-Warshall on the costs alone, which vectorises; paths are read back
-  // through the adjacency at query time.
-  const int v = int(nodes_.size());
-  dist_.assign(size_t(v) * v, std::numeric_limits<float>::infinity());
-  for (int k = 0; k < v; ++k) dist_[size_t(k) * v + k] = 0.0f;
-  std::unordered_map<std::uint64_t, int> edge_of;  // node pair -> edge
-  for (int e = 0; e < m_all; ++e) {
-    const std::vector<int>& mem = members[e];
-    const double narrowness = 1.0 - std::min(width_[e], params_.wide_m) / params_.wide_m;
-    for (size_t a = 0; a < mem.size(); ++a) {
-      for (size_t b = a + 1; b < mem.size(); ++b) {
-        const int p = std::min(mem[a], mem[b]), q = std::max(mem[a], mem[b]);
-        const double length = (nodes_[p].position - nodes_[q].position).norm();
-        const double cost = length * (1.0 + params_.narrow_penalty * narrowness);
-        const auto [it, fresh] =
-            edge_of.try_emplace(std::uint64_t(p) << 32 | q, int(edges_.size()));
-        if (fresh) {
-          edges_.push_back({p, q, e, length, cost});
-        } else if (cost < edges_[it->second].cost ||
-                   (cost == edges_[it->second].cost &&
-                    width_[e] > width_[edges_[it->second].ellipse])) {
-          edges_[it->second].ellipse = e;
-          edges_[it->second].cost = cost;
-        }
-      }
-    }
-  }
-  adjacency_.assign(v, {});
-  for (int i = 0; i < int(edges_.size()); ++i) {
-    const RouteEdge& edge = edges_[i];
-    dist_[size_t(edge.from) * v + edge.to] = dist_[size_t(edge.to) * v + edge.from] =
-        float(edge.cost);
-    adjacency_[edge.from].push_back(i);
-    adjacency_[edge.to].push_back(i);
-  }
-  members_ = std::move(members);
-  for (int k = 0; k < v; ++k) {
-    const float* dk = &dist_[size_t(k) * v];
-    for (int i = 0; i < v; ++i) {
-      const float dik = dist_[size_t(i) * v + k];
-      if (std::isinf(dik)) continue;
-      float* di = &dist_[size_t(i) * v];
-      for (int j = 0; j < v; ++j) di[j] = std::min(di[j], dik + dk[j]);
-    }
-  }
+  // 4. The route graph over the overlaps.
+  graph_ = RouteGraph(ellipses_, reach_, width_, pairs,
+                      {params_.extra_node_depth, params_.narrow_penalty, params_.wide_m});
 
   // 5. Turning points.
   turns_ = FindTurningPoints(grid_, blocked_, clearance_, params_.turns);
@@ -265,11 +179,7 @@ bool OfflineMap::BlockedAt(const Eigen::Vector2d& p) const {
 }
 
 std::vector<int> OfflineMap::EllipsesHolding(const Eigen::Vector2d& p) const {
-  std::vector<int> out;
-  for (int e = 0; e < int(ellipses_.size()); ++e) {
-    if ((p - ellipses_[e].center).norm() <= reach_[e] && ellipses_[e].Contains(p)) out.push_back(e);
-  }
-  return out;
+  return guidance::EllipsesHolding(ellipses_, reach_, p);
 }
 
 RouteStatus OfflineMap::CheckEnd(const Eigen::Vector2d& p, bool is_start,
@@ -344,54 +254,8 @@ RouteQuery OfflineMap::Query(const Eigen::Vector2d& start, const Eigen::Vector2d
       return finish();
     }
   }
-  const int v = int(nodes_.size());
-  // The nodes each end can reach: those inside an ellipse holding it, and
-  // those inside a neighbour of such an ellipse, through the pair's deepest
-  // point. The graph keeps no node for most shallow pairs, and without the
-  // second kind a query between neighbouring ellipses could detour to a
-  // distant node.
-  struct Entry {
-    int node;
-    double cost;   // from the end to the node
-    int ellipse;   // the leg's ellipse at the end
-    int via = -1;  // the neighbour, if through one
-    Eigen::Vector2d via_point = Eigen::Vector2d::Zero();
-  };
-  auto entries = [&](const Eigen::Vector2d& p, const std::vector<int>& hs) {
-    std::vector<Entry> best_of(v, Entry{-1, std::numeric_limits<double>::infinity(), -1});
-    for (int e : hs) {
-      for (int k : members_[e]) {
-        const double c = (nodes_[k].position - p).norm();
-        if (c < best_of[k].cost) best_of[k] = {k, c, e};
-      }
-      for (const auto& [n, point] : neighbours_[e]) {
-        const double to_point = (point - p).norm();
-        for (int k : members_[n]) {
-          const double c = to_point + (nodes_[k].position - point).norm();
-          if (c < best_of[k].cost) best_of[k] = {k, c, e, n, point};
-        }
-      }
-    }
-    std::vector<Entry> out;
-    for (const Entry& en : best_of) {
-      if (en.node >= 0) out.push_back(en);
-    }
-    return out;
-  };
-  const std::vector<Entry> from_start = entries(start, s_holders),
-                           to_goal = entries(goal, g_holders);
-  double best = std::numeric_limits<double>::infinity();
-  const Entry* bs = nullptr;
-  const Entry* bg = nullptr;
-  for (const Entry& es : from_start) {
-    for (const Entry& eg : to_goal) {
-      const float d = dist_[size_t(es.node) * v + eg.node];
-      if (std::isinf(d)) continue;
-      const double total = es.cost + d + eg.cost;
-      if (total < best) best = total, bs = &es, bg = &eg;
-    }
-  }
-  const int bu = bs ? bs->node : -1, bw = bg ? bg->node : -1;
+  const RouteGraph::Join join = graph_.Cheapest(start, s_holders, goal, g_holders);
+  double best = join.cost;
   // Two legs through the deepest common point of an ellipse holding the
   // start and one holding the goal, if they overlap: the graph keeps no node
   // for most shallow pairs, and without this a query between neighbouring
@@ -411,37 +275,8 @@ RouteQuery OfflineMap::Query(const Eigen::Vector2d& start, const Eigen::Vector2d
     waypoint = {direct_point, goal};
     return finish();
   }
-  if (bu < 0) return q;
-
-  // Legs: start -> u -> ... -> w -> goal, each inside one ellipse that holds
-  // both of its ends; waypoint i ends leg i. The next hop toward w is the
-  // neighbour on a shortest path, found by the edge that is tight.
-  leg_ellipse = {bs->ellipse};
-  if (bs->via >= 0) {
-    waypoint.push_back(bs->via_point);
-    leg_ellipse.push_back(bs->via);
-  }
-  waypoint.push_back(nodes_[bu].position);
-  for (int at = bu; at != bw;) {
-    const float remaining = dist_[size_t(at) * v + bw];
-    int hop = -1, hop_edge = -1;
-    float slack = std::numeric_limits<float>::infinity();
-    for (int ei : adjacency_[at]) {
-      const RouteEdge& edge = edges_[ei];
-      const int other = edge.from == at ? edge.to : edge.from;
-      const float s = float(edge.cost) + dist_[size_t(other) * v + bw] - remaining;
-      if (s < slack) slack = s, hop = other, hop_edge = ei;
-    }
-    leg_ellipse.push_back(edges_[hop_edge].ellipse);
-    waypoint.push_back(nodes_[hop].position);
-    at = hop;
-  }
-  if (bg->via >= 0) {
-    leg_ellipse.push_back(bg->via);
-    waypoint.push_back(bg->via_point);
-  }
-  leg_ellipse.push_back(bg->ellipse);
-  waypoint.push_back(goal);
+  if (join.start.node < 0) return q;
+  graph_.Legs(join, goal, &leg_ellipse, &waypoint);
   return finish();
 }
 

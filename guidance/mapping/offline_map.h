@@ -12,6 +12,7 @@
 #include "guidance/mapping/free_space_cover.h"
 #include "guidance/mapping/occupancy_grid.h"
 #include "guidance/mapping/route.h"
+#include "guidance/mapping/route_graph.h"
 #include "guidance/mapping/turning_points.h"
 
 namespace evacsim::guidance {
@@ -34,20 +35,6 @@ struct OfflineMapParams {
   TurnParams turns;
 
   void Validate() const;  // throws std::invalid_argument naming the field
-};
-
-// A route-graph node: a point inside both ellipses of an overlapping pair.
-struct RouteNode {
-  Eigen::Vector2d position = Eigen::Vector2d::Zero();
-  int ellipse_a = -1, ellipse_b = -1;  // the pair behind it
-  double depth = 0.0;                  // 1 - its level in both (Gilitschenski-Hanebeck)
-};
-
-struct RouteEdge {
-  int from = -1, to = -1;
-  int ellipse = -1;  // the widest ellipse holding both ends: the segment is free
-  double length = 0.0;
-  double cost = 0.0;  // what the shortest paths add up (OfflineMapParams::narrow_penalty)
 };
 
 enum class RouteStatus {
@@ -84,8 +71,8 @@ class OfflineMap {
   }
 
   const std::vector<Ellipse>& ellipses() const { return ellipses_; }
-  const std::vector<RouteNode>& nodes() const { return nodes_; }
-  const std::vector<RouteEdge>& edges() const { return edges_; }
+  const std::vector<RouteNode>& nodes() const { return graph_.nodes(); }
+  const std::vector<RouteEdge>& edges() const { return graph_.edges(); }
   const std::vector<TurningPoint>& turns() const { return turns_; }
   // Fraction of free cells with clearance >= the UAV radius (that is, free
   // after inflation) whose centre is inside some ellipse.
@@ -120,13 +107,7 @@ class OfflineMap {
   std::vector<int> free_component_;     // per cell: 4-connected free region, -1 if blocked
   std::vector<int> ellipse_component_;  // the free region of each ellipse's centre
   double coverage_ = 0.0;
-  std::vector<RouteNode> nodes_;
-  std::vector<RouteEdge> edges_;
-  std::vector<float> dist_;                  // V x V shortest path costs
-  std::vector<std::vector<int>> adjacency_;  // edge indices at each node
-  std::vector<std::vector<int>> members_;    // the nodes inside each ellipse
-  // Every overlapping ellipse of each ellipse, with the pair's deepest point.
-  std::vector<std::vector<std::pair<int, Eigen::Vector2d>>> neighbours_;
+  RouteGraph graph_;
   std::vector<int> component_;
   int components_ = 0;
   std::vector<TurningPoint> turns_;
