@@ -54,11 +54,25 @@ OfflineMap::OfflineMap(const OccupancyGrid& grid, const OfflineMapParams& params
       grid_.cells.size() != size_t(grid_.width) * grid_.height) {
     throw std::invalid_argument("offline map: the grid is empty or malformed");
   }
+  Inflate();
+  MeasureClearance();
+  LabelFreeRegions();
+  CoverWithEllipses();
+  std::vector<int> parent;       // union-find over the ellipses that overlap
+  std::vector<RouteNode> pairs;  // every overlapping pair, with its deepest common point
+  FindOverlaps(&parent, &pairs);
+  RepairGaps(&parent, &pairs);
+  LabelComponents(&parent);
+  graph_ = RouteGraph(ellipses_, reach_, width_, pairs,
+                      {params_.extra_node_depth, params_.narrow_penalty, params_.wide_m});
+  turns_ = FindTurningPoints(grid_, blocked_, clearance_, params_.turns);
+}
+
+// A cell is blocked when its centre is within the UAV radius of an occupied
+// or unknown cell centre.
+void OfflineMap::Inflate() {
   const int w = grid_.width, h = grid_.height;
   const size_t n = size_t(w) * h;
-
-  // 1. Inflate: a cell is blocked when its centre is within the UAV radius of
-  // an occupied or unknown cell centre.
   std::vector<bool> obstacle(n);
   for (size_t i = 0; i < n; ++i) obstacle[i] = grid_.cells[i] != OccupancyGrid::kFree;
   const std::vector<double> to_obstacle = DistanceToSites(obstacle, w, h);
@@ -69,8 +83,12 @@ OfflineMap::OfflineMap(const OccupancyGrid& grid, const OfflineMapParams& params
     throw std::invalid_argument(
         "offline map: no free cell is left after inflating by the UAV radius");
   }
-  // The outside of the map counts as blocked too: the clearance is capped by
-  // the distance to the border.
+}
+
+// The outside of the map counts as blocked too: the clearance is capped by
+// the distance to the border.
+void OfflineMap::MeasureClearance() {
+  const int w = grid_.width, h = grid_.height;
   clearance_ = DistanceToSites(blocked_, w, h);
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
@@ -79,9 +97,13 @@ OfflineMap::OfflineMap(const OccupancyGrid& grid, const OfflineMapParams& params
       c = std::min(c, border);
     }
   }
+}
 
-  // The 4-connected free regions, so that a query never joins an end to an
-  // ellipse it cannot reach (a sealed pocket too small for an ellipse).
+// The 4-connected free regions, so that a query never joins an end to an
+// ellipse it cannot reach (a sealed pocket too small for an ellipse).
+void OfflineMap::LabelFreeRegions() {
+  const int w = grid_.width;
+  const size_t n = size_t(w) * grid_.height;
   free_component_.assign(n, -1);
   std::vector<size_t> stack;
   for (size_t seed = 0, label = 0; seed < n; ++seed) {
@@ -102,41 +124,48 @@ OfflineMap::OfflineMap(const OccupancyGrid& grid, const OfflineMapParams& params
     }
     ++label;
   }
+}
 
-  // 2. Free space as ellipses.
+// The free space as ellipses, each with its free region and semi-axes.
+void OfflineMap::CoverWithEllipses() {
   Cover cover = CoverFreeSpace(grid_, blocked_, clearance_, params_.cover);
   ellipses_ = std::move(cover.ellipses);
   owner_ = std::move(cover.owner);
   coverage_ = cover.coverage;
   for (const Ellipse& e : ellipses_) {
     const Eigen::Vector2i c = grid_.CellOf(e.center);
-    ellipse_component_.push_back(free_component_[size_t(c.y()) * w + c.x()]);
+    ellipse_component_.push_back(free_component_[size_t(c.y()) * grid_.width + c.x()]);
     const Eigen::Vector2d eig =
         Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(e.shape).eigenvalues();
     reach_.push_back(1.0 / std::sqrt(eig.minCoeff()));
     width_.push_back(1.0 / std::sqrt(eig.maxCoeff()));
   }
+}
 
-  // 3. Overlaps (Gilitschenski-Hanebeck), each with the pair's deepest
-  // common point. Components by union-find over all overlapping pairs.
+// Overlaps by the Gilitschenski-Hanebeck test, of every ellipse with every
+// earlier one.
+void OfflineMap::FindOverlaps(std::vector<int>* parent, std::vector<RouteNode>* pairs) const {
   const int m = int(ellipses_.size());
-  std::vector<int> parent(m);
-  std::iota(parent.begin(), parent.end(), 0);
-  std::vector<RouteNode> pairs;
-  // The overlaps of ellipse i with every earlier one.
-  auto add_overlaps = [&](int i) {
-    for (int j = 0; j < i; ++j) {
-      if ((ellipses_[i].center - ellipses_[j].center).norm() > reach_[i] + reach_[j]) continue;
-      const Overlap o = TestOverlap(ellipses_[j], ellipses_[i]);
-      if (!o.overlaps) continue;
-      parent[UnionFindRoot(parent, i)] = UnionFindRoot(parent, j);
-      pairs.push_back({o.point, j, i, o.depth});
-    }
-  };
-  for (int i = 0; i < m; ++i) add_overlaps(i);
-  // Repair: two 4-adjacent covered cells whose ellipses are apart in the
-  // overlap graph get a small ellipse spanning both cells. It lies inside
-  // their two free squares and holds both centres, so it joins the two.
+  parent->resize(m);
+  std::iota(parent->begin(), parent->end(), 0);
+  for (int i = 0; i < m; ++i) AddOverlaps(i, parent, pairs);
+}
+
+void OfflineMap::AddOverlaps(int i, std::vector<int>* parent, std::vector<RouteNode>* pairs) const {
+  for (int j = 0; j < i; ++j) {
+    if ((ellipses_[i].center - ellipses_[j].center).norm() > reach_[i] + reach_[j]) continue;
+    const Overlap o = TestOverlap(ellipses_[j], ellipses_[i]);
+    if (!o.overlaps) continue;
+    (*parent)[UnionFindRoot(*parent, i)] = UnionFindRoot(*parent, j);
+    pairs->push_back({o.point, j, i, o.depth});
+  }
+}
+
+// Two 4-adjacent covered cells whose ellipses are apart in the overlap graph
+// get a small ellipse spanning both cells. It lies inside their two free
+// squares and holds both centres, so it joins the two.
+void OfflineMap::RepairGaps(std::vector<int>* parent, std::vector<RouteNode>* pairs) {
+  const int w = grid_.width, h = grid_.height;
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
       const int p = owner_[size_t(y) * w + x];
@@ -144,33 +173,31 @@ OfflineMap::OfflineMap(const OccupancyGrid& grid, const OfflineMapParams& params
       for (const auto& [dx, dy] : {std::pair{1, 0}, std::pair{0, 1}}) {
         if (!grid_.InBounds(x + dx, y + dy)) continue;
         const int q = owner_[size_t(y + dy) * w + x + dx];
-        if (q < 0 || UnionFindRoot(parent, p) == UnionFindRoot(parent, q)) continue;
+        if (q < 0 || UnionFindRoot(*parent, p) == UnionFindRoot(*parent, q)) continue;
         const Eigen::Vector2d a = grid_.CellCenter(x, y), b = grid_.CellCenter(x + dx, y + dy);
         ellipses_.push_back(EllipseFromAxes(0.5 * (a + b), 0.6 * grid_.resolution,
                                             0.3 * grid_.resolution, dy ? M_PI / 2 : 0.0));
         reach_.push_back(0.6 * grid_.resolution);
         width_.push_back(0.3 * grid_.resolution);
         ellipse_component_.push_back(free_component_[size_t(y) * w + x]);
-        parent.push_back(int(parent.size()));
-        add_overlaps(int(ellipses_.size()) - 1);
+        parent->push_back(int(parent->size()));
+        AddOverlaps(int(ellipses_.size()) - 1, parent, pairs);
       }
     }
   }
-  const int m_all = int(ellipses_.size());
-  component_.resize(m_all);
-  std::vector<int> label(m_all, -1);
-  for (int i = 0; i < m_all; ++i) {
-    int& l = label[UnionFindRoot(parent, i)];
+}
+
+// Components of the overlap graph, numbered in the order of their first
+// ellipse.
+void OfflineMap::LabelComponents(std::vector<int>* parent) {
+  const int m = int(ellipses_.size());
+  component_.resize(m);
+  std::vector<int> label(m, -1);
+  for (int i = 0; i < m; ++i) {
+    int& l = label[UnionFindRoot(*parent, i)];
     if (l < 0) l = components_++;
     component_[i] = l;
   }
-
-  // 4. The route graph over the overlaps.
-  graph_ = RouteGraph(ellipses_, reach_, width_, pairs,
-                      {params_.extra_node_depth, params_.narrow_penalty, params_.wide_m});
-
-  // 5. Turning points.
-  turns_ = FindTurningPoints(grid_, blocked_, clearance_, params_.turns);
 }
 
 bool OfflineMap::BlockedAt(const Eigen::Vector2d& p) const {

@@ -91,6 +91,17 @@ class OfflineMap {
   double ContextSum(const Eigen::Vector2d& p, double radius, const double (&weights)[4]) const;
 
  private:
+  // The steps of the constructor, in order.
+  void Inflate();
+  void MeasureClearance();
+  void LabelFreeRegions();
+  void CoverWithEllipses();
+  // parent: union-find over the ellipses; pairs: each overlapping pair.
+  void FindOverlaps(std::vector<int>* parent, std::vector<RouteNode>* pairs) const;
+  void AddOverlaps(int ellipse, std::vector<int>* parent, std::vector<RouteNode>* pairs) const;
+  void RepairGaps(std::vector<int>* parent, std::vector<RouteNode>* pairs);
+  void LabelComponents(std::vector<int>* parent);
+
   std::vector<int> EllipsesHolding(const Eigen::Vector2d& p) const;
   void WidenLegs(const Eigen::Vector2d& start, std::vector<int>* leg_ellipse,
                  std::vector<Eigen::Vector2d>* waypoint) const;
