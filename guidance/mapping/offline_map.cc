@@ -237,56 +237,78 @@ RouteQuery OfflineMap::Query(const Eigen::Vector2d& start, const Eigen::Vector2d
   unreachable << "goal (" << goal.x() << ", " << goal.y() << ") cannot be reached from start ("
               << start.x() << ", " << start.y() << ")";
   q.message = unreachable.str();
-  auto region = [&](const Eigen::Vector2d& p) {
-    const Eigen::Vector2i c = grid_.CellOf(p);
-    return free_component_[size_t(c.y()) * grid_.width + c.x()];
-  };
-  if (region(start) != region(goal)) return q;
-  // A free cell in a thin sliver along a wall may lie in no ellipse: it is
-  // then joined through the ellipse of its own free region it is nearest to
-  // inside (lowest level).
-  auto holders = [&](const Eigen::Vector2d& p) {
-    std::vector<int> h = EllipsesHolding(p);
-    if (!h.empty()) return h;
-    int best = -1;
-    for (int e = 0; e < int(ellipses_.size()); ++e) {
-      if (ellipse_component_[e] != region(p)) continue;
-      if (best < 0 || ellipses_[e].Level(p) < ellipses_[best].Level(p)) best = e;
-    }
-    if (best >= 0) h.push_back(best);
-    return h;
-  };
-  const std::vector<int> s_holders = holders(start), g_holders = holders(goal);
+  if (FreeRegionOf(start) != FreeRegionOf(goal)) return q;
+  const std::vector<int> s_holders = EndHolders(start), g_holders = EndHolders(goal);
   if (s_holders.empty() || g_holders.empty()) return q;
-  // Legs: ellipse i and its end, waypoint i; widened and written to q at the end.
+  // Legs: ellipse i and its end, waypoint i.
   std::vector<int> leg_ellipse;
   std::vector<Eigen::Vector2d> waypoint;
-  const auto finish = [&]() {
-    WidenLegs(start, &leg_ellipse, &waypoint);
-    for (size_t k = 0; k < leg_ellipse.size(); ++k) {
-      q.route.ellipses.push_back(ellipses_[leg_ellipse[k]]);
-      q.route.waypoints.push_back(waypoint[k]);
-    }
-    q.status = RouteStatus::kOk;
-    q.message.clear();
-    q.length_m = 0.0;
-    Eigen::Vector2d from = start;
-    for (const Eigen::Vector2d& w : waypoint) q.length_m += (w - from).norm(), from = w;
-    return q;
-  };
+  if (!PlanLegs(start, goal, s_holders, g_holders, &leg_ellipse, &waypoint)) return q;
+  WidenLegs(start, &leg_ellipse, &waypoint);
+  for (size_t k = 0; k < leg_ellipse.size(); ++k) {
+    q.route.ellipses.push_back(ellipses_[leg_ellipse[k]]);
+    q.route.waypoints.push_back(waypoint[k]);
+  }
+  q.status = RouteStatus::kOk;
+  q.message.clear();
+  q.length_m = 0.0;
+  Eigen::Vector2d from = start;
+  for (const Eigen::Vector2d& w : waypoint) q.length_m += (w - from).norm(), from = w;
+  return q;
+}
+
+int OfflineMap::FreeRegionOf(const Eigen::Vector2d& p) const {
+  const Eigen::Vector2i c = grid_.CellOf(p);
+  return free_component_[size_t(c.y()) * grid_.width + c.x()];
+}
+
+// A free cell in a thin sliver along a wall may lie in no ellipse: it is then
+// joined through the ellipse of its own free region it is nearest to inside
+// (lowest level).
+std::vector<int> OfflineMap::EndHolders(const Eigen::Vector2d& p) const {
+  std::vector<int> h = EllipsesHolding(p);
+  if (!h.empty()) return h;
+  const int region = FreeRegionOf(p);
+  int best = -1;
+  for (int e = 0; e < int(ellipses_.size()); ++e) {
+    if (ellipse_component_[e] != region) continue;
+    if (best < 0 || ellipses_[e].Level(p) < ellipses_[best].Level(p)) best = e;
+  }
+  if (best >= 0) h.push_back(best);
+  return h;
+}
+
+// The cheapest of: one leg when an ellipse holds both ends, two legs through
+// the overlap of an ellipse of each end, or the legs through the graph.
+bool OfflineMap::PlanLegs(const Eigen::Vector2d& start, const Eigen::Vector2d& goal,
+                          const std::vector<int>& s_holders, const std::vector<int>& g_holders,
+                          std::vector<int>* leg_ellipse,
+                          std::vector<Eigen::Vector2d>* waypoint) const {
   for (int e : s_holders) {
     if (std::find(g_holders.begin(), g_holders.end(), e) != g_holders.end()) {
-      leg_ellipse = {e};
-      waypoint = {goal};
-      return finish();
+      *leg_ellipse = {e};
+      *waypoint = {goal};
+      return true;
     }
   }
   const RouteGraph::Join join = graph_.Cheapest(start, s_holders, goal, g_holders);
-  double best = join.cost;
-  // Two legs through the deepest common point of an ellipse holding the
-  // start and one holding the goal, if they overlap: the graph keeps no node
-  // for most shallow pairs, and without this a query between neighbouring
-  // ellipses could detour to a distant node.
+  if (JoinThroughOverlap(start, goal, s_holders, g_holders, join.cost, leg_ellipse, waypoint)) {
+    return true;
+  }
+  if (join.start.node < 0) return false;
+  graph_.Legs(join, goal, leg_ellipse, waypoint);
+  return true;
+}
+
+// Two legs through the deepest common point of an ellipse holding the start
+// and one holding the goal, if they overlap and that is shorter than `best`:
+// the graph keeps no node for most shallow pairs, and without this a query
+// between neighbouring ellipses could detour to a distant node.
+bool OfflineMap::JoinThroughOverlap(const Eigen::Vector2d& start, const Eigen::Vector2d& goal,
+                                    const std::vector<int>& s_holders,
+                                    const std::vector<int>& g_holders, double best,
+                                    std::vector<int>* leg_ellipse,
+                                    std::vector<Eigen::Vector2d>* waypoint) const {
   int direct_a = -1, direct_b = -1;
   Eigen::Vector2d direct_point;
   for (int e1 : s_holders) {
@@ -297,14 +319,10 @@ RouteQuery OfflineMap::Query(const Eigen::Vector2d& start, const Eigen::Vector2d
       if (total < best) best = total, direct_a = e1, direct_b = e2, direct_point = o.point;
     }
   }
-  if (direct_a >= 0) {
-    leg_ellipse = {direct_a, direct_b};
-    waypoint = {direct_point, goal};
-    return finish();
-  }
-  if (join.start.node < 0) return q;
-  graph_.Legs(join, goal, &leg_ellipse, &waypoint);
-  return finish();
+  if (direct_a < 0) return false;
+  *leg_ellipse = {direct_a, direct_b};
+  *waypoint = {direct_point, goal};
+  return true;
 }
 
 void OfflineMap::WidenLegs(const Eigen::Vector2d& start, std::vector<int>* leg_ellipse,

@@ -102,6 +102,16 @@ class OfflineMap {
   void RepairGaps(std::vector<int>* parent, std::vector<RouteNode>* pairs);
   void LabelComponents(std::vector<int>* parent);
 
+  // The steps of Query.
+  int FreeRegionOf(const Eigen::Vector2d& p) const;
+  std::vector<int> EndHolders(const Eigen::Vector2d& p) const;  // the ellipses an end joins by
+  bool PlanLegs(const Eigen::Vector2d& start, const Eigen::Vector2d& goal,
+                const std::vector<int>& s_holders, const std::vector<int>& g_holders,
+                std::vector<int>* leg_ellipse, std::vector<Eigen::Vector2d>* waypoint) const;
+  bool JoinThroughOverlap(const Eigen::Vector2d& start, const Eigen::Vector2d& goal,
+                          const std::vector<int>& s_holders, const std::vector<int>& g_holders,
+                          double best, std::vector<int>* leg_ellipse,
+                          std::vector<Eigen::Vector2d>* waypoint) const;
   std::vector<int> EllipsesHolding(const Eigen::Vector2d& p) const;
   void WidenLegs(const Eigen::Vector2d& start, std::vector<int>* leg_ellipse,
                  std::vector<Eigen::Vector2d>* waypoint) const;
