@@ -19,6 +19,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <utility>
 
 #include "guidance/nmpc/nmpc_solver.h"
 #include "guidance/solvers/stage_kkt.h"
@@ -79,16 +80,28 @@ class InteriorPointSolver : public NmpcSolver {
   }
 
  private:
-  void Prepare(const NmpcProblem& problem);
-  void Initialize(const NmpcProblem& problem, const Iterate& start);
-  SolveStatus Run(const NmpcProblem& problem, const Iterate& start,
-                  std::chrono::steady_clock::time_point t0, SolveResult* result);
   // Fills rd_ (the dual residual, mu = 0) and returns the errors at the
   // current point.
   struct Errors {
     double primal, dual, complementarity, scaled, barrier;
   };
+  // What the trial points of one line search are judged against: theta,
+  // phi and phi's slope along the step at the current point.
+  struct LineSearchBase {
+    double theta = 0.0, phi = 0.0, slope = 0.0;
+    bool switching_possible = false;  // the Armijo case may decide
+  };
+
+  void Prepare(const NmpcProblem& problem);
+  void Initialize(const NmpcProblem& problem, const Iterate& start);
+  // The iterations, and their steps in order.
+  SolveStatus Run(const NmpcProblem& problem, const Iterate& start,
+                  std::chrono::steady_clock::time_point t0, SolveResult* result);
+  void StartFilter(double mu);
+  bool Evaluate(const NmpcProblem& problem);
   Errors Measure(double mu);
+  bool Converged(const Errors& e) const;
+  void UpdateBarrier(double mu_min, double* mu, Errors* e);
   bool FactorWithInertiaControl(double mu);
   // The Newton step of the barrier problem at mu, for constraint residuals
   // c (g(z) with the inequality rows as g_I + s - 1): step_ = (dz, dlambda)
@@ -103,6 +116,17 @@ class InteriorPointSolver : public NmpcSolver {
   // g_I + s - 1; theta is their l1 norm.
   void Residuals(const VectorXd& g, const VectorXd& s, VectorXd* c) const;
   void LeastSquaresMultipliers();
+  double Slope(double mu) const;
+  double MinStepSize(const LineSearchBase& base) const;
+  bool AcceptablePoint(const LineSearchBase& base, double theta_t, double phi_t, double a,
+                       bool* phi_type) const;
+  std::pair<double, double> TryPoint(const NmpcProblem& problem, double mu, double a);
+  bool LineSearch(const NmpcProblem& problem, double mu, double tau, double phi, double alpha_p,
+                  double* alpha, double* alpha_d, double* phi_accepted);
+  bool SecondOrderCorrection(const NmpcProblem& problem, double mu, double tau,
+                             const LineSearchBase& base, double theta_t, double* a,
+                             double* phi_accepted, bool* phi_type);
+  void TakeStep(double mu, double alpha, double alpha_d);
   double BarrierGap(int j, const double* z, bool upper) const {
     return upper ? hi_[j] - z[j] : z[j] - lo_[j];
   }
@@ -122,6 +146,8 @@ class InteriorPointSolver : public NmpcSolver {
   VectorXd primal_diag_, row_diag_, step_, residual_, correction_;
   VectorXd ds_, dv_, dzl_, dzu_, z_trial_, s_trial_, g_trial_, c_, c_soc_, c_trial_;
   std::vector<std::pair<double, double>> filter_;  // (theta, phi) pairs a trial must beat
+  double filter_mu_ = 0.0;                         // the barrier parameter of filter_
+  double theta_max_ = 0.0, theta_min_ = 0.0;       // the filter's envelope, per solve
   double delta_w_ = 0.0, last_delta_w_ = 0.0;
 };
 
@@ -361,157 +387,213 @@ SolveStatus InteriorPointSolver::Run(const NmpcProblem& problem, const Iterate& 
   double mu = warm ? settings_.warm_mu_init : kColdMu;
   const double mu_min = std::min(settings_.tol, kCompInfTol) / (kBarrierTolFactor + 1.0);
   last_delta_w_ = 0.0;
-  // The filter's envelope (Ipopt's theta_max and theta_min).
-  Residuals(g_, s_, &c_);
-  const double theta0 = c_.lpNorm<1>();
-  const double theta_max = 1e4 * std::max(1.0, theta0);
-  const double theta_min = 1e-4 * std::max(1.0, theta0);
-  filter_.clear();
-  double filter_mu = mu;
+  StartFilter(mu);
   double phi_accepted = 0.0, phi_mu = -1.0;  // phi_mu < 0: none yet
 
   for (int iter = 0;; ++iter) {
     result->iterations = iter;
-    problem.ObjectiveGradient(z_.data(), grad_.data());
-    // The Hessian too, though the last iteration does not need it: one pass
-    // over the midpoints is cheaper than two.
-    problem.JacobianAndHessianValues(z_.data(), 1.0, lambda_.data(), jac_.data(), hess_.data());
-    if (!grad_.allFinite() || !jac_.allFinite() || !g_.allFinite()) {
-      return SolveStatus::kNumericalFailure;
-    }
+    if (!Evaluate(problem)) return SolveStatus::kNumericalFailure;
     Errors e = Measure(mu);
     const bool acceptable = e.scaled <= settings_.acceptable_tol && e.primal <= kAcceptableViol;
-    if (e.scaled <= settings_.tol && e.primal <= settings_.constr_viol_tol &&
-        e.dual <= kDualInfTol && e.complementarity <= kCompInfTol) {
-      return SolveStatus::kSuccess;
-    }
+    if (Converged(e)) return SolveStatus::kSuccess;
     if (iter >= max_iter)
       return acceptable ? SolveStatus::kAcceptable : SolveStatus::kMaxIterations;
     if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() >
         settings_.max_wall_s) {
       return SolveStatus::kTimeLimit;
     }
-    // Monotone barrier update: mu falls once its subproblem is solved, and
-    // each barrier problem has its own filter.
-    while (mu > mu_min && e.barrier <= kBarrierTolFactor * mu) {
-      mu = std::max(mu_min, std::min(kMuLinear * mu, std::pow(mu, kMuPower)));
-      e = Measure(mu);
-    }
-    if (mu != filter_mu) filter_.clear(), filter_mu = mu;
+    UpdateBarrier(mu_min, &mu, &e);
+    // Past this point a failure still returns the point if it is acceptable.
+    const SolveStatus failed =
+        acceptable ? SolveStatus::kAcceptable : SolveStatus::kNumericalFailure;
 
     if (!hess_.allFinite()) return SolveStatus::kNumericalFailure;
-    if (!FactorWithInertiaControl(mu)) {
-      return acceptable ? SolveStatus::kAcceptable : SolveStatus::kNumericalFailure;
-    }
+    if (!FactorWithInertiaControl(mu)) return failed;
     Residuals(g_, s_, &c_);
     ComputeStep(mu, c_);
-    if (!step_.allFinite())
-      return acceptable ? SolveStatus::kAcceptable : SolveStatus::kNumericalFailure;
+    if (!step_.allFinite()) return failed;
     const double tau = std::max(kTauMin, 1.0 - mu);
     double alpha_p, alpha_d;
     DualSteps(mu, tau, &alpha_p, &alpha_d);
 
-    // Filter line search on theta and phi.
     // phi of the point the last line search accepted, unless mu moved since.
-    const double theta = c_.lpNorm<1>();
     const double phi = phi_mu == mu ? phi_accepted : Phi(z_, s_, mu);
-    auto slope_of = [&] {
-      double slope = grad_.dot(step_.head(n_));
-      for (int j : lower_) slope -= mu * step_[j] / BarrierGap(j, z_.data(), false);
-      for (int j : upper_) slope += mu * step_[j] / BarrierGap(j, z_.data(), true);
-      for (int i = 0; i < m_in_; ++i) slope -= mu * ds_[i] / s_[i];
-      return slope;
-    };
-    const double slope = slope_of();
-    const bool switching_possible = slope < 0.0 && theta <= theta_min;
-    double alpha_min = kGammaTheta;
-    if (slope < 0.0) {
-      alpha_min =
-          std::min({kGammaTheta, kGammaPhi * theta / -slope,
-                    kSwitchDelta * std::pow(theta, kSwitchTheta) / std::pow(-slope, kSwitchPhi)});
+    double alpha;
+    if (!LineSearch(problem, mu, tau, phi, alpha_p, &alpha, &alpha_d, &phi_accepted)) {
+      return failed;
     }
-    alpha_min *= kAlphaMinFrac;
-    bool phi_type = false;
-    // Whether a trial point with (theta_t, phi_t), reached with step size a,
-    // is acceptable; sets phi_type when the Armijo case decided it.
-    auto acceptable_point = [&](double theta_t, double phi_t, double a) {
-      if (!std::isfinite(phi_t) || !std::isfinite(theta_t) || theta_t > theta_max) return false;
-      for (const auto& [ft, fp] : filter_) {
-        if (theta_t >= ft && phi_t >= fp) return false;
-      }
-      phi_type = switching_possible &&
-                 a * std::pow(-slope, kSwitchPhi) > kSwitchDelta * std::pow(theta, kSwitchTheta);
-      if (phi_type) return phi_t <= phi + kArmijo * a * slope;
-      return theta_t <= (1.0 - kGammaTheta) * theta || phi_t <= phi - kGammaPhi * theta;
-    };
-    // The point a along the current step, with its residuals in c_trial_.
-    auto try_point = [&](double a) {
-      z_trial_ = z_ + a * step_.head(n_);
-      s_trial_ = s_ + a * ds_;
-      problem.Constraints(z_trial_.data(), g_trial_.data());
-      Residuals(g_trial_, s_trial_, &c_trial_);
-      return std::pair{c_trial_.lpNorm<1>(), Phi(z_trial_, s_trial_, mu)};
-    };
-
-    double alpha = alpha_p;
-    bool accepted = false, corrected = false;  // corrected: a second-order step was solved
-    for (bool first = true; alpha >= alpha_min; alpha *= 0.5, first = false) {
-      const auto [theta_t, phi_t] = try_point(alpha);
-      if (acceptable_point(theta_t, phi_t, alpha)) {
-        accepted = true;
-        phi_accepted = phi_t;
-        break;
-      }
-      if (!first || theta_t < theta) continue;
-      // Second-order corrections of the full step against the Maratos
-      // effect: the same matrix, with c_soc = alpha c(x) + c(x_trial) in
-      // the rhs, while each one cuts theta by kSocKappa.
-      c_soc_ = c_trial_ + alpha * c_;
-      double theta_before = theta_t;
-      corrected = true;
-      for (int p = 0; p < kMaxSoc && !accepted; ++p) {
-        ComputeStep(mu, c_soc_);
-        double alpha_soc, unused;
-        DualSteps(mu, tau, &alpha_soc, &unused);
-        const auto [theta_s, phi_s] = try_point(alpha_soc);
-        if (acceptable_point(theta_s, phi_s, alpha)) {
-          accepted = true;
-          phi_accepted = phi_s;
-          alpha = alpha_soc;
-        } else if (theta_s > kSocKappa * theta_before) {
-          break;
-        } else {
-          theta_before = theta_s;
-          c_soc_ = alpha_soc * c_soc_ + c_trial_;
-        }
-      }
-      if (accepted) break;
-      ComputeStep(mu, c_);  // back to the Newton step for the backtracking
-    }
-    if (!accepted) return acceptable ? SolveStatus::kAcceptable : SolveStatus::kNumericalFailure;
-    if (!phi_type) filter_.emplace_back((1.0 - kGammaTheta) * theta, phi - kGammaPhi * theta);
-    // The bound-multiplier steps of the step taken: solved again if a
-    // second-order correction was (the Newton step is recomputed after a
-    // failed one, with the same result).
-    if (corrected) DualSteps(mu, tau, &alpha_p, &alpha_d);
     phi_mu = mu;
-    z_ = z_trial_;
-    s_ = s_trial_;
-    g_ = g_trial_;
-    lambda_ += alpha * step_.tail(m_);
-    zl_ += alpha_d * dzl_;
-    zu_ += alpha_d * dzu_;
-    v_ += alpha_d * dv_;
-    // Ipopt's safeguard: keep each bound multiplier within a factor of
-    // kSigmaSafeguard of mu / gap, so that the primal-dual Hessian stays
-    // close to the primal one.
-    auto safeguard = [mu](double gap, double& mult) {
-      mult = std::clamp(mult, mu / (kSigmaSafeguard * gap), kSigmaSafeguard * mu / gap);
-    };
-    for (int j : lower_) safeguard(BarrierGap(j, z_.data(), false), zl_[j]);
-    for (int j : upper_) safeguard(BarrierGap(j, z_.data(), true), zu_[j]);
-    for (int i = 0; i < m_in_; ++i) safeguard(s_[i], v_[i]);
+    TakeStep(mu, alpha, alpha_d);
   }
+}
+
+// The filter's envelope (Ipopt's theta_max and theta_min), from the
+// constraint violation at the start.
+void InteriorPointSolver::StartFilter(double mu) {
+  Residuals(g_, s_, &c_);
+  const double theta0 = c_.lpNorm<1>();
+  theta_max_ = 1e4 * std::max(1.0, theta0);
+  theta_min_ = 1e-4 * std::max(1.0, theta0);
+  filter_.clear();
+  filter_mu_ = mu;
+}
+
+// The objective gradient, the Jacobian and the Hessian at z_; false if the
+// gradient, the Jacobian or the constraint values are not finite.
+bool InteriorPointSolver::Evaluate(const NmpcProblem& problem) {
+  problem.ObjectiveGradient(z_.data(), grad_.data());
+  // The Hessian too, though the last iteration does not need it: one pass
+  // over the midpoints is cheaper than two.
+  problem.JacobianAndHessianValues(z_.data(), 1.0, lambda_.data(), jac_.data(), hess_.data());
+  return grad_.allFinite() && jac_.allFinite() && g_.allFinite();
+}
+
+bool InteriorPointSolver::Converged(const Errors& e) const {
+  return e.scaled <= settings_.tol && e.primal <= settings_.constr_viol_tol &&
+         e.dual <= kDualInfTol && e.complementarity <= kCompInfTol;
+}
+
+// Monotone barrier update: mu falls once its subproblem is solved, and each
+// barrier problem has its own filter.
+void InteriorPointSolver::UpdateBarrier(double mu_min, double* mu, Errors* e) {
+  while (*mu > mu_min && e->barrier <= kBarrierTolFactor * *mu) {
+    *mu = std::max(mu_min, std::min(kMuLinear * *mu, std::pow(*mu, kMuPower)));
+    *e = Measure(*mu);
+  }
+  if (*mu != filter_mu_) filter_.clear(), filter_mu_ = *mu;
+}
+
+// The directional derivative of phi along the step.
+double InteriorPointSolver::Slope(double mu) const {
+  double slope = grad_.dot(step_.head(n_));
+  for (int j : lower_) slope -= mu * step_[j] / BarrierGap(j, z_.data(), false);
+  for (int j : upper_) slope += mu * step_[j] / BarrierGap(j, z_.data(), true);
+  for (int i = 0; i < m_in_; ++i) slope -= mu * ds_[i] / s_[i];
+  return slope;
+}
+
+// The smallest step size the backtracking tries before it gives up.
+double InteriorPointSolver::MinStepSize(const LineSearchBase& base) const {
+  double alpha_min = kGammaTheta;
+  if (base.slope < 0.0) {
+    alpha_min = std::min(
+        {kGammaTheta, kGammaPhi * base.theta / -base.slope,
+         kSwitchDelta * std::pow(base.theta, kSwitchTheta) / std::pow(-base.slope, kSwitchPhi)});
+  }
+  return alpha_min * kAlphaMinFrac;
+}
+
+// Whether a trial point with (theta_t, phi_t), reached with step size a, is
+// acceptable to the filter and makes enough progress; once it passes the
+// filter, *phi_type says whether the Armijo case decided it.
+bool InteriorPointSolver::AcceptablePoint(const LineSearchBase& base, double theta_t, double phi_t,
+                                          double a, bool* phi_type) const {
+  if (!std::isfinite(phi_t) || !std::isfinite(theta_t) || theta_t > theta_max_) return false;
+  for (const auto& [ft, fp] : filter_) {
+    if (theta_t >= ft && phi_t >= fp) return false;
+  }
+  *phi_type = base.switching_possible && a * std::pow(-base.slope, kSwitchPhi) >
+                                             kSwitchDelta * std::pow(base.theta, kSwitchTheta);
+  if (*phi_type) return phi_t <= base.phi + kArmijo * a * base.slope;
+  return theta_t <= (1.0 - kGammaTheta) * base.theta || phi_t <= base.phi - kGammaPhi * base.theta;
+}
+
+// The point a along the current step (z_trial_, s_trial_, g_trial_, with its
+// residuals in c_trial_): its theta and phi.
+std::pair<double, double> InteriorPointSolver::TryPoint(const NmpcProblem& problem, double mu,
+                                                        double a) {
+  z_trial_ = z_ + a * step_.head(n_);
+  s_trial_ = s_ + a * ds_;
+  problem.Constraints(z_trial_.data(), g_trial_.data());
+  Residuals(g_trial_, s_trial_, &c_trial_);
+  return std::pair{c_trial_.lpNorm<1>(), Phi(z_trial_, s_trial_, mu)};
+}
+
+// Filter line search on theta and phi (Wachter and Biegler 2006, Sec. 2.3),
+// backtracking from alpha_p, with second-order corrections of the full step.
+// On success the trial point is the one accepted, *alpha its step size,
+// *phi_accepted its phi, and *alpha_d the bound multipliers' step size.
+bool InteriorPointSolver::LineSearch(const NmpcProblem& problem, double mu, double tau, double phi,
+                                     double alpha_p, double* alpha, double* alpha_d,
+                                     double* phi_accepted) {
+  LineSearchBase base;
+  base.theta = c_.lpNorm<1>();
+  base.phi = phi;
+  base.slope = Slope(mu);
+  base.switching_possible = base.slope < 0.0 && base.theta <= theta_min_;
+  const double alpha_min = MinStepSize(base);
+  bool phi_type = false;
+  double a = alpha_p;
+  bool accepted = false, corrected = false;  // corrected: a second-order step was solved
+  for (bool first = true; a >= alpha_min; a *= 0.5, first = false) {
+    const auto [theta_t, phi_t] = TryPoint(problem, mu, a);
+    if (AcceptablePoint(base, theta_t, phi_t, a, &phi_type)) {
+      accepted = true;
+      *phi_accepted = phi_t;
+      break;
+    }
+    if (!first || theta_t < base.theta) continue;
+    corrected = true;
+    if (SecondOrderCorrection(problem, mu, tau, base, theta_t, &a, phi_accepted, &phi_type)) {
+      accepted = true;
+      break;
+    }
+    ComputeStep(mu, c_);  // back to the Newton step for the backtracking
+  }
+  if (!accepted) return false;
+  if (!phi_type)
+    filter_.emplace_back((1.0 - kGammaTheta) * base.theta, phi - kGammaPhi * base.theta);
+  // The bound-multiplier steps of the step taken: solved again if a
+  // second-order correction was (the Newton step is recomputed after a
+  // failed one, with the same result).
+  if (corrected) DualSteps(mu, tau, &alpha_p, alpha_d);
+  *alpha = a;
+  return true;
+}
+
+// Second-order corrections of the full step a against the Maratos effect:
+// the same matrix, with c_soc = a c(x) + c(x_trial) in the rhs, while each
+// one cuts theta by kSocKappa. On acceptance *a is the corrected step size.
+bool InteriorPointSolver::SecondOrderCorrection(const NmpcProblem& problem, double mu, double tau,
+                                                const LineSearchBase& base, double theta_t,
+                                                double* a, double* phi_accepted, bool* phi_type) {
+  c_soc_ = c_trial_ + *a * c_;
+  double theta_before = theta_t;
+  for (int p = 0; p < kMaxSoc; ++p) {
+    ComputeStep(mu, c_soc_);
+    double alpha_soc, unused;
+    DualSteps(mu, tau, &alpha_soc, &unused);
+    const auto [theta_s, phi_s] = TryPoint(problem, mu, alpha_soc);
+    if (AcceptablePoint(base, theta_s, phi_s, *a, phi_type)) {
+      *phi_accepted = phi_s;
+      *a = alpha_soc;
+      return true;
+    }
+    if (theta_s > kSocKappa * theta_before) break;
+    theta_before = theta_s;
+    c_soc_ = alpha_soc * c_soc_ + c_trial_;
+  }
+  return false;
+}
+
+// Moves to the accepted trial point, the multipliers along their steps.
+void InteriorPointSolver::TakeStep(double mu, double alpha, double alpha_d) {
+  z_ = z_trial_;
+  s_ = s_trial_;
+  g_ = g_trial_;
+  lambda_ += alpha * step_.tail(m_);
+  zl_ += alpha_d * dzl_;
+  zu_ += alpha_d * dzu_;
+  v_ += alpha_d * dv_;
+  // Ipopt's safeguard: keep each bound multiplier within a factor of
+  // kSigmaSafeguard of mu / gap, so that the primal-dual Hessian stays
+  // close to the primal one.
+  auto safeguard = [mu](double gap, double& mult) {
+    mult = std::clamp(mult, mu / (kSigmaSafeguard * gap), kSigmaSafeguard * mu / gap);
+  };
+  for (int j : lower_) safeguard(BarrierGap(j, z_.data(), false), zl_[j]);
+  for (int j : upper_) safeguard(BarrierGap(j, z_.data(), true), zu_[j]);
+  for (int i = 0; i < m_in_; ++i) safeguard(s_[i], v_[i]);
 }
 
 }  // namespace
