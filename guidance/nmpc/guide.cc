@@ -79,96 +79,112 @@ const GuideCommand& Guide::Step(const NmpcInput& given, double since_last_s) {
   ++stats_.steps;
   if (has_plan_) plan_age_s_ += std::isfinite(since_last_s) ? std::max(0.0, since_last_s) : 0.0;
   const int slot = has_plan_ ? 1 - plan_ : plan_;
-
   if (!CheckInput(given).empty()) {
     ++stats_.invalid_inputs;
     command_.status = SolveStatus::kInvalidInput;
   } else {
-    // An agent outside its current ellipse (it flew a fallback plan across
-    // an ellipse switch) has no feasible plan: the first stretch of the
-    // horizon must lie in that ellipse. The ellipse is grown about its
-    // centre, for this solve only, until it holds the agent and the point
-    // where the agent would stop braking straight ahead (at levels 0.99 and
-    // 0.9: room to brake a little short of full); holding the agent alone
-    // leaves no plan when it flies outward. The knots from the switch step on
-    // are held in the next ellipse as given, which leads the agent back into
-    // the map's free space. An agent inside is never grown for: the switch
-    // step lets it fly on into the next ellipse, and a grown ellipse reaches
-    // past the map's free space, where a plan in it can fly into walls.
-    const double level = given.current.Level(given.initial.head<2>());
-    const bool regrow = level > 1.0;
-    if (regrow) {
-      const double rest = given.current.Level(RestPoint(problem_.params().bounds, given.initial));
-      adjusted_ = given;
-      adjusted_.current.shape /= std::max(level / kRegrowLevel, rest / kRestLevel);
-      ++stats_.regrown;
-    }
-    const NmpcInput& input = regrow ? adjusted_ : given;
-    if (has_plan_ && warm_start_) {
-      ShiftIterate(problem_, results_[plan_].iterate, plan_age_s_, input.initial, &start_);
-      // Multipliers belong to one ellipse assignment and one viewpoint rule;
-      // after a change of either, the shifted ones mislead more than help.
-      const NmpcInput& last = problem_.input();
-      if (last.human_lost != input.human_lost || last.current.center != input.current.center ||
-          last.next.center != input.next.center) {
-        start_.has_duals = false;
-      }
-    } else {
-      ColdStart(problem_, input.initial, &start_);
-    }
-    const NmpcInput& posed = SetProblem(input);
-    SolveResult& result = results_[slot];
-    solver_->Solve(problem_, start_, &result);
-    ++stats_.solves;
-    // A solve after a failed one reports the time and iterations of both, so
-    // that the period's figures are what it cost.
-    const auto solve_again = [&](NmpcSolver& solver) {
-      const double before_ms = result.solve_ms;
-      const int before_iterations = result.iterations;
-      solver.Solve(problem_, start_, &result);
-      result.solve_ms += before_ms;
-      result.iterations += before_iterations;
-    };
-    if (!IsUsable(result.status) && fallback_) {
-      // The same problem from the same start: what the primary could not
-      // solve, not an easier problem, so that the count is of its failures.
-      solve_again(*fallback_);
-      ++stats_.solver_fallbacks;
-    }
-    if (!IsUsable(result.status) && start_.has_duals) {
-      // A safety net: a warm start far from the new solution (the person
-      // turned, sight was regained) can stall the solver where a cold start
-      // converges. It fires rarely (README, "The NMPC solvers and their
-      // benchmark"). It is left to the fallback backend when there is one:
-      // the primary failed here.
-      ColdStart(problem_, posed.initial, &start_);
-      SetProblem(posed);
-      solve_again(fallback_ ? *fallback_ : *solver_);
-      ++stats_.cold_retries;
-    }
-    last_ = slot;
-    command_.status = result.status;
+    command_.status = Solve(given, slot);
   }
+  ChooseSource(given, slot);
+  command_.control = ControlAt(0.0);
+  return command_;
+}
 
+SolveStatus Guide::Solve(const NmpcInput& given, int slot) {
+  const NmpcInput& input = HoldingAgent(given);
+  PrepareStart(input);
+  const NmpcInput& posed = SetProblem(input);
+  SolveResult& result = results_[slot];
+  solver_->Solve(problem_, start_, &result);
+  ++stats_.solves;
+  if (!IsUsable(result.status) && fallback_) {
+    // The same problem from the same start: what the primary could not
+    // solve, not an easier problem, so that the count is of its failures.
+    SolveAgain(*fallback_, &result);
+    ++stats_.solver_fallbacks;
+  }
+  if (!IsUsable(result.status) && start_.has_duals) {
+    // A safety net: a warm start far from the new solution (the person
+    // turned, sight was regained) can stall the solver where a cold start
+    // converges. It fires rarely (README, "The NMPC solvers and their
+    // benchmark"). It is left to the fallback backend when there is one:
+    // the primary failed here.
+    ColdStart(problem_, posed.initial, &start_);
+    SetProblem(posed);
+    SolveAgain(fallback_ ? *fallback_ : *solver_, &result);
+    ++stats_.cold_retries;
+  }
+  last_ = slot;
+  return result.status;
+}
+
+// An agent outside its current ellipse (it flew a fallback plan across an
+// ellipse switch) has no feasible plan: the first stretch of the horizon must
+// lie in that ellipse. The ellipse is grown about its centre, for this solve
+// only, until it holds the agent and the point where the agent would stop
+// braking straight ahead (at levels 0.99 and 0.9: room to brake a little
+// short of full); holding the agent alone leaves no plan when it flies
+// outward. The knots from the switch step on are held in the next ellipse as
+// given, which leads the agent back into the map's free space. An agent
+// inside is never grown for: the switch step lets it fly on into the next
+// ellipse, and a grown ellipse reaches past the map's free space, where a
+// plan in it can fly into walls.
+const NmpcInput& Guide::HoldingAgent(const NmpcInput& given) {
+  const double level = given.current.Level(given.initial.head<2>());
+  const bool regrow = level > 1.0;
+  if (!regrow) return given;
+  const double rest = given.current.Level(RestPoint(problem_.params().bounds, given.initial));
+  adjusted_ = given;
+  adjusted_.current.shape /= std::max(level / kRegrowLevel, rest / kRestLevel);
+  ++stats_.regrown;
+  return adjusted_;
+}
+
+void Guide::PrepareStart(const NmpcInput& input) {
+  if (has_plan_ && warm_start_) {
+    ShiftIterate(problem_, results_[plan_].iterate, plan_age_s_, input.initial, &start_);
+    // Multipliers belong to one ellipse assignment and one viewpoint rule;
+    // after a change of either, the shifted ones mislead more than help.
+    const NmpcInput& last = problem_.input();
+    if (last.human_lost != input.human_lost || last.current.center != input.current.center ||
+        last.next.center != input.next.center) {
+      start_.has_duals = false;
+    }
+  } else {
+    ColdStart(problem_, input.initial, &start_);
+  }
+}
+
+// A solve after a failed one reports the time and iterations of both, so
+// that the period's figures are what it cost.
+void Guide::SolveAgain(NmpcSolver& solver, SolveResult* result) {
+  const double before_ms = result->solve_ms;
+  const int before_iterations = result->iterations;
+  solver.Solve(problem_, start_, result);
+  result->solve_ms += before_ms;
+  result->iterations += before_iterations;
+}
+
+// A usable solve is flown as the new plan; otherwise the previous plan while
+// it lasts, and then a brake.
+void Guide::ChooseSource(const NmpcInput& given, int slot) {
   if (IsUsable(command_.status)) {
     plan_ = slot;
     has_plan_ = true;
     plan_age_s_ = 0.0;
     command_.source = CommandSource::kPlan;
-  } else {
-    ++stats_.fallbacks;
-    const double horizon = problem_.params().horizon_s;
-    if (has_plan_ && plan_age_s_ < horizon - problem_.params().step_s()) {
-      command_.source = CommandSource::kFallbackPlan;
-    } else {
-      has_plan_ = false;
-      ++stats_.brakes;
-      command_.source = CommandSource::kBrake;
-      Brake(given.initial);
-    }
+    return;
   }
-  command_.control = ControlAt(0.0);
-  return command_;
+  ++stats_.fallbacks;
+  const double horizon = problem_.params().horizon_s;
+  if (has_plan_ && plan_age_s_ < horizon - problem_.params().step_s()) {
+    command_.source = CommandSource::kFallbackPlan;
+  } else {
+    has_plan_ = false;
+    ++stats_.brakes;
+    command_.source = CommandSource::kBrake;
+    Brake(given.initial);
+  }
 }
 
 void Guide::Brake(const unicycle::State& w) {

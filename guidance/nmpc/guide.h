@@ -69,17 +69,25 @@ class Guide {
   const GuideStats& stats() const { return stats_; }
 
  private:
+  // The steps of Step: the solve of a valid input into results_[slot], and
+  // the command's source.
+  SolveStatus Solve(const NmpcInput& given, int slot);
+  // `given`, or adjusted_ with the current ellipse grown to hold the agent.
+  const NmpcInput& HoldingAgent(const NmpcInput& given);
+  void PrepareStart(const NmpcInput& input);  // start_, warm from the plan or cold
+  void SolveAgain(NmpcSolver& solver, SolveResult* result);
+  void ChooseSource(const NmpcInput& given, int slot);
   void Brake(const unicycle::State& state);
   // Sets the problem for `input` and start_ (the switch step and, at the
   // end of a switch, the next ellipse for both); returns the input posed.
   const NmpcInput& SetProblem(const NmpcInput& input);
 
-  // Levels in a grown ellipse (Step): of the agent, and of where it would
-  // stop braking straight ahead.
+  // Levels in a grown ellipse (HoldingAgent): of the agent, and of where it
+  // would stop braking straight ahead.
   static constexpr double kRegrowLevel = 0.99;
   static constexpr double kRestLevel = 0.9;
   NmpcProblem problem_;
-  NmpcInput adjusted_, switched_;  // inputs as posed (see Step and SetProblem)
+  NmpcInput adjusted_, switched_;  // inputs as posed (see HoldingAgent and SetProblem)
   std::unique_ptr<NmpcSolver> solver_;
   std::unique_ptr<NmpcSolver> fallback_;  // may be null
   SolveResult results_[2];                // the plan flown and the one being solved
