@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <cmath>
 #include <cstdint>
 
 namespace evacsim::guidance {
@@ -42,6 +43,20 @@ class BunchKaufman {
   void DiagonalSolve(const Matrix& b, Matrix* d) const;
 
  private:
+  // The steps of Factor.
+  void ZeroPivotScales(double pivot_tolerance, const double* row_scale,
+                       std::array<double, kMaxSize>* scale) const;
+  int ChoosePivot(int k);
+  void Interchange(int p, int q);
+  // Eliminate with the pivot at k (rows k, k + 1 for a 2x2); false if it is zero.
+  bool Eliminate1x1(int k, const std::array<double, kMaxSize>& scale);
+  bool Eliminate2x2(int k, const std::array<double, kMaxSize>& scale, double pivot_tolerance);
+  // The working matrix's entry (i, j), and |entry| of the symmetric matrix
+  // whose lower triangle it holds.
+  double& At(int i, int j) { return w_[i + kMaxSize * j]; }
+  double At(int i, int j) const { return w_[i + kMaxSize * j]; }
+  double Entry(int i, int j) const { return std::abs(i >= j ? At(i, j) : At(j, i)); }
+
   // On a vector already permuted (P x): L z = y and D w = z, in place.
   void LowerSolve(double* y) const;
   void DiagonalSolve(double* y) const;
