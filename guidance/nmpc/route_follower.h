@@ -43,6 +43,13 @@ class RouteFollower {
   const Route& route() const { return route_; }
 
  private:
+  // The steps of Update: the leg and input->next, returning the target, for
+  // a lost human and for leading; then input->goal toward the target.
+  Eigen::Vector2d Retract(const Eigen::Vector2d& agent, NmpcInput* input);
+  Eigen::Vector2d Lead(const Eigen::Vector2d& agent, NmpcInput* input);
+  void PlaceGoal(const Eigen::Vector2d& agent, const Eigen::Vector2d& target,
+                 NmpcInput* input) const;
+
   Route route_;
   double lookahead_m_;
   double viewpoint_distance_m_;
