@@ -1,5 +1,5 @@
 // The route graph over a union of ellipses (paper Sec. III-B; DESIGN.md,
-// "The method"): nodes at points inside pairwise intersections of the
+// "The offline map"): nodes at points inside pairwise intersections of the
 // ellipses, edges between nodes that share an ellipse, and the all-pairs
 // shortest path costs (Floyd-Warshall, once per map). A query joins its start
 // and goal to the graph through the ellipses that hold them.

@@ -14,9 +14,9 @@ class RouteFollower {
  public:
   // lookahead_m: the sequential goal is held at most this far from the agent.
   // A goal tens of metres away makes d_goal so large that leaving the
-  // viewpoint becomes cheaper than leading (DESIGN.md, "The method", the
-  // pitfall of the cost); a near goal keeps the pull toward the exit
-  // comparable to the pull to the human.
+  // viewpoint becomes cheaper than leading (DESIGN.md, "The pitfall of the
+  // cost, and the sequential goal"); a near goal keeps the pull toward the
+  // exit comparable to the pull to the human.
   // viewpoint_distance_m: r of the NMPC, to place the viewpoint (ViewpointOf).
   // Throws std::invalid_argument on an empty or inconsistent route.
   RouteFollower(Route route, double lookahead_m, double viewpoint_distance_m);
