@@ -3,15 +3,13 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
-#include <cstdint>
-#include <limits>
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
-#include <unordered_map>
 
 #include "guidance/mapping/distance_transform.h"
 #include "guidance/mapping/ellipse_overlap.h"
+#include "guidance/mapping/union_find.h"
 
 namespace evacsim::guidance {
 
@@ -49,15 +47,6 @@ void OfflineMapParams::Validate() const {
   check("turns.simplify", turns.simplify_m, turns.simplify_m > 0.0);
 }
 
-namespace {
-
-int Find(std::vector<int>& parent, int i) {
-  while (parent[i] != i) i = parent[i] = parent[parent[i]];
-  return i;
-}
-
-}  // namespace
-
 OfflineMap::OfflineMap(const OccupancyGrid& grid, const OfflineMapParams& params)
     : grid_(grid), params_(params) {
   params_.Validate();
@@ -65,11 +54,25 @@ OfflineMap::OfflineMap(const OccupancyGrid& grid, const OfflineMapParams& params
       grid_.cells.size() != size_t(grid_.width) * grid_.height) {
     throw std::invalid_argument("offline map: the grid is empty or malformed");
   }
+  Inflate();
+  MeasureClearance();
+  LabelFreeRegions();
+  CoverWithEllipses();
+  std::vector<int> parent;       // union-find over the ellipses that overlap
+  std::vector<RouteNode> pairs;  // every overlapping pair, with its deepest common point
+  FindOverlaps(&parent, &pairs);
+  RepairGaps(&parent, &pairs);
+  LabelComponents(&parent);
+  graph_ = RouteGraph(ellipses_, reach_, width_, pairs,
+                      {params_.extra_node_depth, params_.narrow_penalty, params_.wide_m});
+  turns_ = FindTurningPoints(grid_, blocked_, clearance_, params_.turns);
+}
+
+// A cell is blocked when its centre is within the UAV radius of an occupied
+// or unknown cell centre.
+void OfflineMap::Inflate() {
   const int w = grid_.width, h = grid_.height;
   const size_t n = size_t(w) * h;
-
-  // 1. Inflate: a cell is blocked when its centre is within the UAV radius of
-  // an occupied or unknown cell centre.
   std::vector<bool> obstacle(n);
   for (size_t i = 0; i < n; ++i) obstacle[i] = grid_.cells[i] != OccupancyGrid::kFree;
   const std::vector<double> to_obstacle = DistanceToSites(obstacle, w, h);
@@ -80,8 +83,12 @@ OfflineMap::OfflineMap(const OccupancyGrid& grid, const OfflineMapParams& params
     throw std::invalid_argument(
         "offline map: no free cell is left after inflating by the UAV radius");
   }
-  // The outside of the map counts as blocked too: the clearance is capped by
-  // the distance to the border.
+}
+
+// The outside of the map counts as blocked too: the clearance is capped by
+// the distance to the border.
+void OfflineMap::MeasureClearance() {
+  const int w = grid_.width, h = grid_.height;
   clearance_ = DistanceToSites(blocked_, w, h);
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
@@ -90,9 +97,13 @@ OfflineMap::OfflineMap(const OccupancyGrid& grid, const OfflineMapParams& params
       c = std::min(c, border);
     }
   }
+}
 
-  // The 4-connected free regions, so that a query never joins an end to an
-  // ellipse it cannot reach (a sealed pocket too small for an ellipse).
+// The 4-connected free regions, so that a query never joins an end to an
+// ellipse it cannot reach (a sealed pocket too small for an ellipse).
+void OfflineMap::LabelFreeRegions() {
+  const int w = grid_.width;
+  const size_t n = size_t(w) * grid_.height;
   free_component_.assign(n, -1);
   std::vector<size_t> stack;
   for (size_t seed = 0, label = 0; seed < n; ++seed) {
@@ -113,46 +124,48 @@ OfflineMap::OfflineMap(const OccupancyGrid& grid, const OfflineMapParams& params
     }
     ++label;
   }
+}
 
-  // 2. Free space as ellipses.
+// The free space as ellipses, each with its free region and semi-axes.
+void OfflineMap::CoverWithEllipses() {
   Cover cover = CoverFreeSpace(grid_, blocked_, clearance_, params_.cover);
   ellipses_ = std::move(cover.ellipses);
   owner_ = std::move(cover.owner);
   coverage_ = cover.coverage;
   for (const Ellipse& e : ellipses_) {
     const Eigen::Vector2i c = grid_.CellOf(e.center);
-    ellipse_component_.push_back(free_component_[size_t(c.y()) * w + c.x()]);
+    ellipse_component_.push_back(free_component_[size_t(c.y()) * grid_.width + c.x()]);
     const Eigen::Vector2d eig =
         Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(e.shape).eigenvalues();
     reach_.push_back(1.0 / std::sqrt(eig.minCoeff()));
     width_.push_back(1.0 / std::sqrt(eig.maxCoeff()));
   }
+}
 
-  // 3. Overlaps (Gilitschenski-Hanebeck). Components by union-find over all
-  // overlapping pairs. A pair gets its own node (its deepest common point)
-  // unless a node kept already lies in both ellipses: that node serves the
-  // pair. Deepest pairs first. Every overlapping pair so has a node inside
-  // both of its ellipses, which keeps the graph exactly as connected as the
-  // overlaps, while rooms covered by many mutually overlapping ellipses get
-  // a few nodes instead of one per pair (thousands on depot).
+// Overlaps by the Gilitschenski-Hanebeck test, of every ellipse with every
+// earlier one.
+void OfflineMap::FindOverlaps(std::vector<int>* parent, std::vector<RouteNode>* pairs) const {
   const int m = int(ellipses_.size());
-  std::vector<int> parent(m);
-  std::iota(parent.begin(), parent.end(), 0);
-  std::vector<RouteNode> pairs;
-  // The overlaps of ellipse i with every earlier one.
-  auto add_overlaps = [&](int i) {
-    for (int j = 0; j < i; ++j) {
-      if ((ellipses_[i].center - ellipses_[j].center).norm() > reach_[i] + reach_[j]) continue;
-      const Overlap o = TestOverlap(ellipses_[j], ellipses_[i]);
-      if (!o.overlaps) continue;
-      parent[Find(parent, i)] = Find(parent, j);
-      pairs.push_back({o.point, j, i, o.depth});
-    }
-  };
-  for (int i = 0; i < m; ++i) add_overlaps(i);
-  // Repair: two 4-adjacent covered cells whose ellipses are apart in the
-  // overlap graph get a small ellipse spanning both cells. It lies inside
-  // their two free squares and holds both centres, so it joins the two.
+  parent->resize(m);
+  std::iota(parent->begin(), parent->end(), 0);
+  for (int i = 0; i < m; ++i) AddOverlaps(i, parent, pairs);
+}
+
+void OfflineMap::AddOverlaps(int i, std::vector<int>* parent, std::vector<RouteNode>* pairs) const {
+  for (int j = 0; j < i; ++j) {
+    if ((ellipses_[i].center - ellipses_[j].center).norm() > reach_[i] + reach_[j]) continue;
+    const Overlap o = TestOverlap(ellipses_[j], ellipses_[i]);
+    if (!o.overlaps) continue;
+    (*parent)[UnionFindRoot(*parent, i)] = UnionFindRoot(*parent, j);
+    pairs->push_back({o.point, j, i, o.depth});
+  }
+}
+
+// Two 4-adjacent covered cells whose ellipses are apart in the overlap graph
+// get a small ellipse spanning both cells. It lies inside their two free
+// squares and holds both centres, so it joins the two.
+void OfflineMap::RepairGaps(std::vector<int>* parent, std::vector<RouteNode>* pairs) {
+  const int w = grid_.width, h = grid_.height;
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
       const int p = owner_[size_t(y) * w + x];
@@ -160,111 +173,31 @@ OfflineMap::OfflineMap(const OccupancyGrid& grid, const OfflineMapParams& params
       for (const auto& [dx, dy] : {std::pair{1, 0}, std::pair{0, 1}}) {
         if (!grid_.InBounds(x + dx, y + dy)) continue;
         const int q = owner_[size_t(y + dy) * w + x + dx];
-        if (q < 0 || Find(parent, p) == Find(parent, q)) continue;
+        if (q < 0 || UnionFindRoot(*parent, p) == UnionFindRoot(*parent, q)) continue;
         const Eigen::Vector2d a = grid_.CellCenter(x, y), b = grid_.CellCenter(x + dx, y + dy);
         ellipses_.push_back(EllipseFromAxes(0.5 * (a + b), 0.6 * grid_.resolution,
                                             0.3 * grid_.resolution, dy ? M_PI / 2 : 0.0));
         reach_.push_back(0.6 * grid_.resolution);
         width_.push_back(0.3 * grid_.resolution);
         ellipse_component_.push_back(free_component_[size_t(y) * w + x]);
-        parent.push_back(int(parent.size()));
-        add_overlaps(int(ellipses_.size()) - 1);
+        parent->push_back(int(parent->size()));
+        AddOverlaps(int(ellipses_.size()) - 1, parent, pairs);
       }
     }
   }
-  const int m_all = int(ellipses_.size());
-  neighbours_.assign(m_all, {});
-  for (const RouteNode& pair : pairs) {
-    neighbours_[pair.ellipse_a].push_back({pair.ellipse_b, pair.position});
-    neighbours_[pair.ellipse_b].push_back({pair.ellipse_a, pair.position});
-  }
-  std::stable_sort(pairs.begin(), pairs.end(),
-                   [](const RouteNode& a, const RouteNode& b) { return a.depth > b.depth; });
-  std::vector<std::vector<int>> members(m_all);  // kept nodes inside each ellipse
-  std::vector<int> joined(m_all);                // union-find over the kept nodes
-  std::iota(joined.begin(), joined.end(), 0);
-  auto keep = [&](const RouteNode& pair) {
-    const int k = int(nodes_.size());
-    nodes_.push_back(pair);
-    for (int e : EllipsesHolding(pair.position)) {
-      members[e].push_back(k);
-      joined[Find(joined, e)] = Find(joined, pair.ellipse_a);
-    }
-  };
-  auto served = [&](const RouteNode& pair) {
-    const auto& in_a = members[pair.ellipse_a];
-    return std::any_of(in_a.begin(), in_a.end(), [&](int k) {
-      return ellipses_[pair.ellipse_b].Contains(nodes_[k].position);
-    });
-  };
-  // First a spanning forest, deepest pairs first; then the deep pairs that are
-  // not served yet. On depot (402 ellipses, 5 434 overlapping pairs) that is
-  // 1 029 nodes, and routes 1.8 % longer than with a node for every pair,
-  // against 268 nodes and 22 % longer for the forest alone (README).
-  for (const RouteNode& pair : pairs) {
-    if (Find(joined, pair.ellipse_a) != Find(joined, pair.ellipse_b)) keep(pair);
-  }
-  for (const RouteNode& pair : pairs) {
-    if (!served(pair) && pair.depth >= params_.extra_node_depth) keep(pair);
-  }
-  component_.resize(m_all);
-  std::vector<int> label(m_all, -1);
-  for (int i = 0; i < m_all; ++i) {
-    int& l = label[Find(parent, i)];
+}
+
+// Components of the overlap graph, numbered in the order of their first
+// ellipse.
+void OfflineMap::LabelComponents(std::vector<int>* parent) {
+  const int m = int(ellipses_.size());
+  component_.resize(m);
+  std::vector<int> label(m, -1);
+  for (int i = 0; i < m; ++i) {
+    int& l = label[UnionFindRoot(*parent, i)];
     if (l < 0) l = components_++;
     component_[i] = l;
   }
-
-  // 4. Edges join nodes that lie in a common ellipse (the segment between
-  // them is inside it, so free), through the widest such ellipse.
-  // Floyd-Warshall on the costs alone, which vectorises; paths are read back
-  // through the adjacency at query time.
-  const int v = int(nodes_.size());
-  dist_.assign(size_t(v) * v, std::numeric_limits<float>::infinity());
-  for (int k = 0; k < v; ++k) dist_[size_t(k) * v + k] = 0.0f;
-  std::unordered_map<std::uint64_t, int> edge_of;  // node pair -> edge
-  for (int e = 0; e < m_all; ++e) {
-    const std::vector<int>& mem = members[e];
-    const double narrowness = 1.0 - std::min(width_[e], params_.wide_m) / params_.wide_m;
-    for (size_t a = 0; a < mem.size(); ++a) {
-      for (size_t b = a + 1; b < mem.size(); ++b) {
-        const int p = std::min(mem[a], mem[b]), q = std::max(mem[a], mem[b]);
-        const double length = (nodes_[p].position - nodes_[q].position).norm();
-        const double cost = length * (1.0 + params_.narrow_penalty * narrowness);
-        const auto [it, fresh] =
-            edge_of.try_emplace(std::uint64_t(p) << 32 | q, int(edges_.size()));
-        if (fresh) {
-          edges_.push_back({p, q, e, length, cost});
-        } else if (cost < edges_[it->second].cost ||
-                   (cost == edges_[it->second].cost &&
-                    width_[e] > width_[edges_[it->second].ellipse])) {
-          edges_[it->second].ellipse = e;
-          edges_[it->second].cost = cost;
-        }
-      }
-    }
-  }
-  adjacency_.assign(v, {});
-  for (int i = 0; i < int(edges_.size()); ++i) {
-    const RouteEdge& edge = edges_[i];
-    dist_[size_t(edge.from) * v + edge.to] = dist_[size_t(edge.to) * v + edge.from] =
-        float(edge.cost);
-    adjacency_[edge.from].push_back(i);
-    adjacency_[edge.to].push_back(i);
-  }
-  members_ = std::move(members);
-  for (int k = 0; k < v; ++k) {
-    const float* dk = &dist_[size_t(k) * v];
-    for (int i = 0; i < v; ++i) {
-      const float dik = dist_[size_t(i) * v + k];
-      if (std::isinf(dik)) continue;
-      float* di = &dist_[size_t(i) * v];
-      for (int j = 0; j < v; ++j) di[j] = std::min(di[j], dik + dk[j]);
-    }
-  }
-
-  // 5. Turning points.
-  turns_ = FindTurningPoints(grid_, blocked_, clearance_, params_.turns);
 }
 
 bool OfflineMap::BlockedAt(const Eigen::Vector2d& p) const {
@@ -273,11 +206,7 @@ bool OfflineMap::BlockedAt(const Eigen::Vector2d& p) const {
 }
 
 std::vector<int> OfflineMap::EllipsesHolding(const Eigen::Vector2d& p) const {
-  std::vector<int> out;
-  for (int e = 0; e < int(ellipses_.size()); ++e) {
-    if ((p - ellipses_[e].center).norm() <= reach_[e] && ellipses_[e].Contains(p)) out.push_back(e);
-  }
-  return out;
+  return guidance::EllipsesHolding(ellipses_, reach_, p);
 }
 
 RouteStatus OfflineMap::CheckEnd(const Eigen::Vector2d& p, bool is_start,
@@ -308,102 +237,78 @@ RouteQuery OfflineMap::Query(const Eigen::Vector2d& start, const Eigen::Vector2d
   unreachable << "goal (" << goal.x() << ", " << goal.y() << ") cannot be reached from start ("
               << start.x() << ", " << start.y() << ")";
   q.message = unreachable.str();
-  auto region = [&](const Eigen::Vector2d& p) {
-    const Eigen::Vector2i c = grid_.CellOf(p);
-    return free_component_[size_t(c.y()) * grid_.width + c.x()];
-  };
-  if (region(start) != region(goal)) return q;
-  // A free cell in a thin sliver along a wall may lie in no ellipse: it is
-  // then joined through the ellipse of its own free region it is nearest to
-  // inside (lowest level).
-  auto holders = [&](const Eigen::Vector2d& p) {
-    std::vector<int> h = EllipsesHolding(p);
-    if (!h.empty()) return h;
-    int best = -1;
-    for (int e = 0; e < int(ellipses_.size()); ++e) {
-      if (ellipse_component_[e] != region(p)) continue;
-      if (best < 0 || ellipses_[e].Level(p) < ellipses_[best].Level(p)) best = e;
-    }
-    if (best >= 0) h.push_back(best);
-    return h;
-  };
-  const std::vector<int> s_holders = holders(start), g_holders = holders(goal);
+  if (FreeRegionOf(start) != FreeRegionOf(goal)) return q;
+  const std::vector<int> s_holders = EndHolders(start), g_holders = EndHolders(goal);
   if (s_holders.empty() || g_holders.empty()) return q;
-  // Legs: ellipse i and its end, waypoint i; widened and written to q at the end.
+  // Legs: ellipse i and its end, waypoint i.
   std::vector<int> leg_ellipse;
   std::vector<Eigen::Vector2d> waypoint;
-  const auto finish = [&]() {
-    WidenLegs(start, &leg_ellipse, &waypoint);
-    for (size_t k = 0; k < leg_ellipse.size(); ++k) {
-      q.route.ellipses.push_back(ellipses_[leg_ellipse[k]]);
-      q.route.waypoints.push_back(waypoint[k]);
-    }
-    q.status = RouteStatus::kOk;
-    q.message.clear();
-    q.length_m = 0.0;
-    Eigen::Vector2d from = start;
-    for (const Eigen::Vector2d& w : waypoint) q.length_m += (w - from).norm(), from = w;
-    return q;
-  };
+  if (!PlanLegs(start, goal, s_holders, g_holders, &leg_ellipse, &waypoint)) return q;
+  WidenLegs(start, &leg_ellipse, &waypoint);
+  for (size_t k = 0; k < leg_ellipse.size(); ++k) {
+    q.route.ellipses.push_back(ellipses_[leg_ellipse[k]]);
+    q.route.waypoints.push_back(waypoint[k]);
+  }
+  q.status = RouteStatus::kOk;
+  q.message.clear();
+  q.length_m = 0.0;
+  Eigen::Vector2d from = start;
+  for (const Eigen::Vector2d& w : waypoint) q.length_m += (w - from).norm(), from = w;
+  return q;
+}
+
+int OfflineMap::FreeRegionOf(const Eigen::Vector2d& p) const {
+  const Eigen::Vector2i c = grid_.CellOf(p);
+  return free_component_[size_t(c.y()) * grid_.width + c.x()];
+}
+
+// A free cell in a thin sliver along a wall may lie in no ellipse: it is then
+// joined through the ellipse of its own free region it is nearest to inside
+// (lowest level).
+std::vector<int> OfflineMap::EndHolders(const Eigen::Vector2d& p) const {
+  std::vector<int> h = EllipsesHolding(p);
+  if (!h.empty()) return h;
+  const int region = FreeRegionOf(p);
+  int best = -1;
+  for (int e = 0; e < int(ellipses_.size()); ++e) {
+    if (ellipse_component_[e] != region) continue;
+    if (best < 0 || ellipses_[e].Level(p) < ellipses_[best].Level(p)) best = e;
+  }
+  if (best >= 0) h.push_back(best);
+  return h;
+}
+
+// The cheapest of: one leg when an ellipse holds both ends, two legs through
+// the overlap of an ellipse of each end, or the legs through the graph.
+bool OfflineMap::PlanLegs(const Eigen::Vector2d& start, const Eigen::Vector2d& goal,
+                          const std::vector<int>& s_holders, const std::vector<int>& g_holders,
+                          std::vector<int>* leg_ellipse,
+                          std::vector<Eigen::Vector2d>* waypoint) const {
   for (int e : s_holders) {
     if (std::find(g_holders.begin(), g_holders.end(), e) != g_holders.end()) {
-      leg_ellipse = {e};
-      waypoint = {goal};
-      return finish();
+      *leg_ellipse = {e};
+      *waypoint = {goal};
+      return true;
     }
   }
-  const int v = int(nodes_.size());
-  // The nodes each end can reach: those inside an ellipse holding it, and
-  // those inside a neighbour of such an ellipse, through the pair's deepest
-  // point. The graph keeps no node for most shallow pairs, and without the
-  // second kind a query between neighbouring ellipses could detour to a
-  // distant node.
-  struct Entry {
-    int node;
-    double cost;   // from the end to the node
-    int ellipse;   // the leg's ellipse at the end
-    int via = -1;  // the neighbour, if through one
-    Eigen::Vector2d via_point = Eigen::Vector2d::Zero();
-  };
-  auto entries = [&](const Eigen::Vector2d& p, const std::vector<int>& hs) {
-    std::vector<Entry> best_of(v, Entry{-1, std::numeric_limits<double>::infinity(), -1});
-    for (int e : hs) {
-      for (int k : members_[e]) {
-        const double c = (nodes_[k].position - p).norm();
-        if (c < best_of[k].cost) best_of[k] = {k, c, e};
-      }
-      for (const auto& [n, point] : neighbours_[e]) {
-        const double to_point = (point - p).norm();
-        for (int k : members_[n]) {
-          const double c = to_point + (nodes_[k].position - point).norm();
-          if (c < best_of[k].cost) best_of[k] = {k, c, e, n, point};
-        }
-      }
-    }
-    std::vector<Entry> out;
-    for (const Entry& en : best_of) {
-      if (en.node >= 0) out.push_back(en);
-    }
-    return out;
-  };
-  const std::vector<Entry> from_start = entries(start, s_holders),
-                           to_goal = entries(goal, g_holders);
-  double best = std::numeric_limits<double>::infinity();
-  const Entry* bs = nullptr;
-  const Entry* bg = nullptr;
-  for (const Entry& es : from_start) {
-    for (const Entry& eg : to_goal) {
-      const float d = dist_[size_t(es.node) * v + eg.node];
-      if (std::isinf(d)) continue;
-      const double total = es.cost + d + eg.cost;
-      if (total < best) best = total, bs = &es, bg = &eg;
-    }
+  const RouteGraph::Join join = graph_.Cheapest(start, s_holders, goal, g_holders);
+  if (JoinThroughOverlap(start, goal, s_holders, g_holders, join.cost, leg_ellipse, waypoint)) {
+    return true;
   }
-  const int bu = bs ? bs->node : -1, bw = bg ? bg->node : -1;
-  // Two legs through the deepest common point of an ellipse holding the
-  // start and one holding the goal, if they overlap: the graph keeps no node
-  // for most shallow pairs, and without this a query between neighbouring
-  // ellipses could detour to a distant node.
+  if (join.start.node < 0) return false;
+  graph_.Legs(join, goal, leg_ellipse, waypoint);
+  return true;
+}
+
+// Two legs through the deepest common point of an ellipse holding the start
+// and one holding the goal, if they overlap and that is shorter than `best`:
+// the graph keeps no node for most shallow pairs, and without this a query
+// between neighbouring ellipses could detour to a distant node.
+bool OfflineMap::JoinThroughOverlap(const Eigen::Vector2d& start, const Eigen::Vector2d& goal,
+                                    const std::vector<int>& s_holders,
+                                    const std::vector<int>& g_holders, double best,
+                                    std::vector<int>* leg_ellipse,
+                                    std::vector<Eigen::Vector2d>* waypoint) const {
   int direct_a = -1, direct_b = -1;
   Eigen::Vector2d direct_point;
   for (int e1 : s_holders) {
@@ -414,43 +319,10 @@ RouteQuery OfflineMap::Query(const Eigen::Vector2d& start, const Eigen::Vector2d
       if (total < best) best = total, direct_a = e1, direct_b = e2, direct_point = o.point;
     }
   }
-  if (direct_a >= 0) {
-    leg_ellipse = {direct_a, direct_b};
-    waypoint = {direct_point, goal};
-    return finish();
-  }
-  if (bu < 0) return q;
-
-  // Legs: start -> u -> ... -> w -> goal, each inside one ellipse that holds
-  // both of its ends; waypoint i ends leg i. The next hop toward w is the
-  // neighbour on a shortest path, found by the edge that is tight.
-  leg_ellipse = {bs->ellipse};
-  if (bs->via >= 0) {
-    waypoint.push_back(bs->via_point);
-    leg_ellipse.push_back(bs->via);
-  }
-  waypoint.push_back(nodes_[bu].position);
-  for (int at = bu; at != bw;) {
-    const float remaining = dist_[size_t(at) * v + bw];
-    int hop = -1, hop_edge = -1;
-    float slack = std::numeric_limits<float>::infinity();
-    for (int ei : adjacency_[at]) {
-      const RouteEdge& edge = edges_[ei];
-      const int other = edge.from == at ? edge.to : edge.from;
-      const float s = float(edge.cost) + dist_[size_t(other) * v + bw] - remaining;
-      if (s < slack) slack = s, hop = other, hop_edge = ei;
-    }
-    leg_ellipse.push_back(edges_[hop_edge].ellipse);
-    waypoint.push_back(nodes_[hop].position);
-    at = hop;
-  }
-  if (bg->via >= 0) {
-    leg_ellipse.push_back(bg->via);
-    waypoint.push_back(bg->via_point);
-  }
-  leg_ellipse.push_back(bg->ellipse);
-  waypoint.push_back(goal);
-  return finish();
+  if (direct_a < 0) return false;
+  *leg_ellipse = {direct_a, direct_b};
+  *waypoint = {direct_point, goal};
+  return true;
 }
 
 void OfflineMap::WidenLegs(const Eigen::Vector2d& start, std::vector<int>* leg_ellipse,

@@ -14,8 +14,9 @@ class RouteFollower {
  public:
   // lookahead_m: the sequential goal is held at most this far from the agent.
   // A goal tens of metres away makes d_goal so large that leaving the
-  // viewpoint becomes cheaper than leading (DESIGN.md, "pitfall"); a near
-  // goal keeps the pull toward the exit comparable to the pull to the human.
+  // viewpoint becomes cheaper than leading (DESIGN.md, "The pitfall of the
+  // cost, and the sequential goal"); a near goal keeps the pull toward the
+  // exit comparable to the pull to the human.
   // viewpoint_distance_m: r of the NMPC, to place the viewpoint (ViewpointOf).
   // Throws std::invalid_argument on an empty or inconsistent route.
   RouteFollower(Route route, double lookahead_m, double viewpoint_distance_m);
@@ -42,6 +43,13 @@ class RouteFollower {
   const Route& route() const { return route_; }
 
  private:
+  // The steps of Update: the leg and input->next, returning the target, for
+  // a lost human and for leading; then input->goal toward the target.
+  Eigen::Vector2d Retract(const Eigen::Vector2d& agent, NmpcInput* input);
+  Eigen::Vector2d Lead(const Eigen::Vector2d& agent, NmpcInput* input);
+  void PlaceGoal(const Eigen::Vector2d& agent, const Eigen::Vector2d& target,
+                 NmpcInput* input) const;
+
   Route route_;
   double lookahead_m_;
   double viewpoint_distance_m_;
