@@ -2,21 +2,16 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <random>
 #include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
 
-#include "engine/common/atomic_file.h"
-
 namespace evacsim::engine {
 
 namespace {
 
-namespace fs = std::filesystem;
 using guidance::OccupancyGrid;
 
 // Grids larger than this a side are refused (GenerateMaze).
@@ -175,15 +170,6 @@ void FillFree(OccupancyGrid* grid, int x0, int y0, int x1, int y1) {
   for (int y = y0; y < y1; ++y) {
     for (int x = x0; x < x1; ++x) grid->at(x, y) = OccupancyGrid::kFree;
   }
-}
-
-std::string Shortest(double value) {
-  char buf[40];
-  for (int precision = 1; precision <= 17; ++precision) {
-    std::snprintf(buf, sizeof buf, "%.*g", precision, value);
-    if (std::strtod(buf, nullptr) == value) break;
-  }
-  return buf;
 }
 
 // A length in whole cells (at least 1), for the generator named `fn`.
@@ -439,49 +425,6 @@ OccupancyGrid GenerateMaze(std::uint64_t seed, double size_m, double resolution,
     }
   }
   return grid;
-}
-
-void WritePgmMap(const OccupancyGrid& grid, const fs::path& yaml_path) {
-  if (grid.width <= 0 || grid.height <= 0 ||
-      grid.cells.size() != std::size_t(grid.width) * std::size_t(grid.height)) {
-    throw std::invalid_argument("WritePgmMap: the grid's cells do not match its size");
-  }
-  if (!std::isfinite(grid.resolution) || !(grid.resolution > 0.0) ||
-      !std::isfinite(grid.origin.x()) || !std::isfinite(grid.origin.y())) {
-    throw std::invalid_argument("WritePgmMap: the grid's resolution or origin is invalid");
-  }
-  if (yaml_path.filename().empty() || yaml_path.stem().empty()) {
-    throw std::invalid_argument("WritePgmMap: '" + yaml_path.string() + "' names no file");
-  }
-  const std::string image_name = yaml_path.stem().string() + ".pgm";
-
-  std::string pgm =
-      "P5\n" + std::to_string(grid.width) + " " + std::to_string(grid.height) + "\n255\n";
-  const std::size_t header = pgm.size();
-  pgm.resize(header + grid.cells.size());
-  for (int r = 0; r < grid.height; ++r) {
-    const int y = grid.height - 1 - r;  // image row 0 is the top
-    for (int x = 0; x < grid.width; ++x) {
-      const std::uint8_t cell = grid.at(x, y);
-      const unsigned char value = cell == OccupancyGrid::kFree       ? 254
-                                  : cell == OccupancyGrid::kOccupied ? 0
-                                                                     : 205;
-      pgm[header + std::size_t(r) * grid.width + x] = static_cast<char>(value);
-    }
-  }
-
-  std::string quoted = "\"";  // a double-quoted YAML string
-  for (const char ch : image_name) {
-    if (ch == '"' || ch == '\\') quoted += '\\';
-    quoted += ch;
-  }
-  quoted += '"';
-  const std::string yaml =
-      "image: " + quoted + "\nmode: trinary\nresolution: " + Shortest(grid.resolution) +
-      "\norigin: [" + Shortest(grid.origin.x()) + ", " + Shortest(grid.origin.y()) +
-      ", 0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
-  WriteFileAtomically(yaml_path.parent_path() / image_name, pgm);
-  WriteFileAtomically(yaml_path, yaml);
 }
 
 }  // namespace evacsim::engine

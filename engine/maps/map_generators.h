@@ -1,9 +1,8 @@
-// Maps made in code: deterministic test and benchmark worlds, and a writer
-// that saves any grid as a ROS map_server map.
+// Maps made in code: deterministic test and benchmark worlds (WritePgmMap in
+// map_server.h saves any grid as a ROS map_server map).
 #pragma once
 
 #include <cstdint>
-#include <filesystem>
 
 #include "guidance/mapping/occupancy_grid.h"
 
@@ -69,16 +68,5 @@ guidance::OccupancyGrid GenerateForest(std::uint64_t seed, double size_m = 54.0,
 // Whether the free cells of `grid` form one 4-connected region (false when
 // there is none).
 bool FreeSpaceIsConnected(const guidance::OccupancyGrid& grid);
-
-// Writes `grid` as a map_server map: the YAML at yaml_path and a binary PGM
-// named after it (yaml stem + ".pgm") in the same folder, which the YAML names
-// by that relative name. Trinary: occupied 0, free 254, unknown 205, with
-// negate 0, occupied_thresh 0.65 and free_thresh 0.196 (ROS 1 map_saver's, so
-// that 205 reads back as unknown), and origin [x, y, 0]. LoadMapServerMap
-// reads back the same grid. Each file is written with WriteFileAtomically (the
-// image first), so a failed write leaves no partial file. Throws
-// std::invalid_argument for an inconsistent grid and std::runtime_error
-// (from WriteFileAtomically) when a file cannot be written.
-void WritePgmMap(const guidance::OccupancyGrid& grid, const std::filesystem::path& yaml_path);
 
 }  // namespace evacsim::engine

@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "engine/common/atomic_file.h"
+
 namespace evacsim::engine {
 
 namespace {
@@ -138,7 +140,7 @@ class YamlReader {
 
 std::string Shortest(double value) {
   char buf[40];
-  for (int precision = 6; precision <= 17; ++precision) {
+  for (int precision = 1; precision <= 17; ++precision) {
     std::snprintf(buf, sizeof buf, "%.*g", precision, value);
     if (std::strtod(buf, nullptr) == value) break;
   }
@@ -397,6 +399,49 @@ OccupancyGrid LoadMapServerMap(const fs::path& yaml_path) {
   }
   if (!any_free) Fail(yaml_path, "map has no free cell (image " + map.image.string() + ")");
   return grid;
+}
+
+void WritePgmMap(const OccupancyGrid& grid, const fs::path& yaml_path) {
+  if (grid.width <= 0 || grid.height <= 0 ||
+      grid.cells.size() != std::size_t(grid.width) * std::size_t(grid.height)) {
+    throw std::invalid_argument("WritePgmMap: the grid's cells do not match its size");
+  }
+  if (!std::isfinite(grid.resolution) || !(grid.resolution > 0.0) ||
+      !std::isfinite(grid.origin.x()) || !std::isfinite(grid.origin.y())) {
+    throw std::invalid_argument("WritePgmMap: the grid's resolution or origin is invalid");
+  }
+  if (yaml_path.filename().empty() || yaml_path.stem().empty()) {
+    throw std::invalid_argument("WritePgmMap: '" + yaml_path.string() + "' names no file");
+  }
+  const std::string image_name = yaml_path.stem().string() + ".pgm";
+
+  std::string pgm =
+      "P5\n" + std::to_string(grid.width) + " " + std::to_string(grid.height) + "\n255\n";
+  const std::size_t header = pgm.size();
+  pgm.resize(header + grid.cells.size());
+  for (int r = 0; r < grid.height; ++r) {
+    const int y = grid.height - 1 - r;  // image row 0 is the top
+    for (int x = 0; x < grid.width; ++x) {
+      const std::uint8_t cell = grid.at(x, y);
+      const unsigned char value = cell == OccupancyGrid::kFree       ? 254
+                                  : cell == OccupancyGrid::kOccupied ? 0
+                                                                     : 205;
+      pgm[header + std::size_t(r) * grid.width + x] = static_cast<char>(value);
+    }
+  }
+
+  std::string quoted = "\"";  // a double-quoted YAML string
+  for (const char ch : image_name) {
+    if (ch == '"' || ch == '\\') quoted += '\\';
+    quoted += ch;
+  }
+  quoted += '"';
+  const std::string yaml =
+      "image: " + quoted + "\nmode: trinary\nresolution: " + Shortest(grid.resolution) +
+      "\norigin: [" + Shortest(grid.origin.x()) + ", " + Shortest(grid.origin.y()) +
+      ", 0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
+  WriteFileAtomically(yaml_path.parent_path() / image_name, pgm);
+  WriteFileAtomically(yaml_path, yaml);
 }
 
 }  // namespace evacsim::engine

@@ -1,6 +1,6 @@
-// Reads a ROS map_server map (a YAML file and its PGM image) into the
+// ROS map_server maps (a YAML file and its PGM image): read into the
 // planner's grid, with the semantics of nav2_map_server's map_io (which keeps
-// those of ROS 1 map_server for grey images).
+// those of ROS 1 map_server for grey images), and written from a grid.
 //
 // YAML keys, as map_server requires them:
 //   image            the PGM, relative to the YAML's folder unless absolute
@@ -55,5 +55,16 @@ class MapError : public std::runtime_error {
 // or invalid key, an unknown mode, a bad PGM (magic number, header, truncated
 // raster, value above maxval) and a map with no free cell.
 guidance::OccupancyGrid LoadMapServerMap(const std::filesystem::path& yaml_path);
+
+// Writes `grid` as a map_server map: the YAML at yaml_path and a binary PGM
+// named after it (yaml stem + ".pgm") in the same folder, which the YAML names
+// by that relative name. Trinary: occupied 0, free 254, unknown 205, with
+// negate 0, occupied_thresh 0.65 and free_thresh 0.196 (ROS 1 map_saver's, so
+// that 205 reads back as unknown), and origin [x, y, 0]. LoadMapServerMap
+// reads back the same grid. Each file is written with WriteFileAtomically (the
+// image first), so a failed write leaves no partial file. Throws
+// std::invalid_argument for an inconsistent grid and std::runtime_error
+// (from WriteFileAtomically) when a file cannot be written.
+void WritePgmMap(const guidance::OccupancyGrid& grid, const std::filesystem::path& yaml_path);
 
 }  // namespace evacsim::engine

@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/maps/map_generators.h"
+#include "engine/maps/map_server.h"
 #include "engine/scene/scene.h"
 #include "engine/sim/solver_kind.h"
 #include "guidance/mapping/occupancy_grid.h"
