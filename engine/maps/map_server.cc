@@ -1,20 +1,17 @@
 #include "engine/maps/map_server.h"
 
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
-#include <yaml-cpp/yaml.h>
-
+#include <Eigen/Core>
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <cstring>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
 #include "engine/common/atomic_file.h"
+#include "engine/common/read_file.h"
+#include "engine/common/yaml_reader.h"
 
 namespace evacsim::engine {
 
@@ -27,6 +24,104 @@ using guidance::OccupancyGrid;
 constexpr std::uint64_t kMaxPixels = std::uint64_t{1} << 30;
 // |yaw| up to this is taken as an unrotated map.
 constexpr double kYawTolerance = 1e-9;
+
+enum class Mode { kTrinary, kScale, kRaw };
+
+struct MapYaml {
+  fs::path image;
+  double resolution = 0.0;
+  double origin_x = 0.0;
+  double origin_y = 0.0;
+  bool negate = false;
+  double occupied_thresh = 0.0;
+  double free_thresh = 0.0;
+  Mode mode = Mode::kTrinary;
+};
+
+// The value of a key map_server requires, which must not be empty.
+Field Value(const YamlReader& reader, const Field& root, const char* key) {
+  const Field f = reader.Required(root, key, "");
+  if (f.node.IsNull()) reader.Fail(f.line, "'" + std::string(key) + "' has no value");
+  return f;
+}
+
+bool Flag(const YamlReader& reader, const Field& f, const std::string& key) {
+  if (f.node.IsScalar()) {
+    // As nav2: an integer (non-zero is true), else a YAML boolean.
+    try {
+      return f.node.as<long long>() != 0;
+    } catch (const YAML::Exception&) {
+    }
+    try {
+      return f.node.as<bool>();
+    } catch (const YAML::Exception&) {
+    }
+  }
+  reader.Fail(f.line,
+              "'" + key + "' must be 0, 1, true or false (got " + YamlReader::Got(f.node) + ")");
+}
+
+double Threshold(const YamlReader& reader, const Field& f, const char* key) {
+  return reader.Number(f, key, "in [0, 1]", [](double v) { return v >= 0.0 && v <= 1.0; });
+}
+
+Mode ReadMode(const YamlReader& reader, const Field& root) {
+  const Field f = YamlReader::Get(root, "mode");
+  if (!f || f.node.IsNull()) return Mode::kTrinary;
+  const std::string name = f.node.IsScalar() ? f.node.Scalar() : std::string();
+  if (name == "trinary") return Mode::kTrinary;
+  if (name == "scale") return Mode::kScale;
+  if (name == "raw") return Mode::kRaw;
+  reader.Fail(f.line,
+              "unknown mode " + YamlReader::Got(f.node) + " (expected trinary, scale or raw)");
+}
+
+MapYaml ReadMapYaml(const fs::path& yaml_path) {
+  std::string text;
+  try {
+    text = ReadFile(yaml_path, "map file");
+  } catch (const FileError& e) {
+    throw MapError(e.what());
+  }
+  const YamlReader reader(yaml_path.string(),
+                          [](const std::string& message) { throw MapError(message); });
+  const Field root = reader.Parse(text);
+  if (!root.node.IsMap()) {
+    reader.Fail(0,
+                "not a map_server map: expected a mapping with image, resolution, origin, negate, "
+                "occupied_thresh and free_thresh");
+  }
+  MapYaml map;
+
+  const Field image = Value(reader, root, "image");
+  const fs::path image_path(reader.String(image, "image"));
+  if (image_path.empty()) reader.Fail(image.line, "'image' is empty");
+  map.image = image_path.is_absolute() ? image_path : yaml_path.parent_path() / image_path;
+
+  map.resolution = reader.Positive(Value(reader, root, "resolution"), "resolution");
+
+  const Field origin = Value(reader, root, "origin");
+  const Eigen::VectorXd pose = reader.Vector(origin, "origin", 3, "[x, y, yaw]");
+  if (std::abs(pose[2]) > kYawTolerance) {
+    reader.Fail(origin.line, "rotated maps are not supported (origin yaw " +
+                                 origin.node[2].Scalar() + ", expected 0)");
+  }
+  map.origin_x = pose[0];
+  map.origin_y = pose[1];
+
+  map.negate = Flag(reader, Value(reader, root, "negate"), "negate");
+  const Field occupied = Value(reader, root, "occupied_thresh");
+  const Field free = Value(reader, root, "free_thresh");
+  map.occupied_thresh = Threshold(reader, occupied, "occupied_thresh");
+  map.free_thresh = Threshold(reader, free, "free_thresh");
+  if (!(map.free_thresh < map.occupied_thresh)) {
+    reader.Fail(free.line, "free_thresh (" + free.node.Scalar() +
+                               ") must be less than occupied_thresh (" + occupied.node.Scalar() +
+                               ")");
+  }
+  map.mode = ReadMode(reader, root);
+  return map;
+}
 
 [[noreturn]] void Fail(const fs::path& file, const std::string& problem) {
   throw MapError(file.string() + ": " + problem);
@@ -47,182 +142,6 @@ std::string Printable(const std::string& text, size_t max_chars = 40) {
   }
   if (text.size() > max_chars) out += "...";
   return out;
-}
-
-// The whole file, or MapError "FILE: cannot read WHAT: errno text".
-std::string ReadFile(const fs::path& path, const char* what) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) Fail(path, std::string("cannot read ") + what + ": " + std::strerror(errno));
-  std::string data;
-  struct stat st {};
-  if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode)) data.reserve(static_cast<size_t>(st.st_size));
-  char buf[1 << 16];
-  for (;;) {
-    const ssize_t n = ::read(fd, buf, sizeof buf);
-    if (n == 0) break;
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      const int error = errno;
-      ::close(fd);
-      Fail(path, std::string("cannot read ") + what + ": " + std::strerror(error));
-    }
-    data.append(buf, static_cast<size_t>(n));
-  }
-  ::close(fd);
-  return data;
-}
-
-// ---------------------------------------------------------------- YAML
-
-enum class Mode { kTrinary, kScale, kRaw };
-
-struct MapYaml {
-  fs::path image;
-  double resolution = 0.0;
-  double origin_x = 0.0;
-  double origin_y = 0.0;
-  bool negate = false;
-  double occupied_thresh = 0.0;
-  double free_thresh = 0.0;
-  Mode mode = Mode::kTrinary;
-};
-
-class YamlReader {
- public:
-  YamlReader(const fs::path& file, const YAML::Node& root) : file_(file), root_(root) {}
-
-  YAML::Node Required(const char* key) const {
-    const YAML::Node node = root_[key];
-    if (!node.IsDefined()) Fail(file_, "missing key '" + std::string(key) + "'");
-    if (node.IsNull()) Fail(file_, "'" + std::string(key) + "' has no value");
-    return node;
-  }
-
-  std::string String(const char* key) const {
-    const YAML::Node node = Required(key);
-    if (!node.IsScalar()) Fail(file_, "'" + std::string(key) + "' must be a string");
-    return node.Scalar();
-  }
-
-  double Number(const YAML::Node& node, const std::string& what) const {
-    if (!node.IsScalar()) Fail(file_, what + " must be a number");
-    try {
-      return node.as<double>();
-    } catch (const YAML::Exception&) {
-      Fail(file_, what + " must be a number, got '" + Printable(node.Scalar()) + "'");
-    }
-  }
-  double Number(const char* key) const {
-    return Number(Required(key), "'" + std::string(key) + "'");
-  }
-
-  bool Flag(const char* key) const {
-    const YAML::Node node = Required(key);
-    if (node.IsScalar()) {
-      // As nav2: an integer (non-zero is true), else a YAML boolean.
-      try {
-        return node.as<long long>() != 0;
-      } catch (const YAML::Exception&) {
-      }
-      try {
-        return node.as<bool>();
-      } catch (const YAML::Exception&) {
-      }
-    }
-    Fail(file_, "'" + std::string(key) + "' must be 0, 1, true or false, got '" +
-                    Printable(node.IsScalar() ? node.Scalar() : std::string("a collection")) + "'");
-  }
-
- private:
-  const fs::path& file_;
-  const YAML::Node& root_;
-};
-
-std::string Shortest(double value) {
-  char buf[40];
-  for (int precision = 1; precision <= 17; ++precision) {
-    std::snprintf(buf, sizeof buf, "%.*g", precision, value);
-    if (std::strtod(buf, nullptr) == value) break;
-  }
-  return buf;
-}
-
-MapYaml ReadMapYaml(const fs::path& yaml_path) {
-  const std::string text = ReadFile(yaml_path, "map file");
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    std::string where;
-    if (!e.mark.is_null()) {
-      where = " at line " + std::to_string(e.mark.line + 1) + ", column " +
-              std::to_string(e.mark.column + 1);
-    }
-    Fail(yaml_path, "malformed YAML" + where + ": " + e.msg);
-  }
-  if (!root.IsMap()) {
-    Fail(yaml_path,
-         "not a map_server map: expected a mapping with image, resolution, origin, negate, "
-         "occupied_thresh and free_thresh");
-  }
-  const YamlReader reader(yaml_path, root);
-  MapYaml map;
-
-  const std::string image = reader.String("image");
-  if (image.empty()) Fail(yaml_path, "'image' is empty");
-  const fs::path image_path(image);
-  map.image = image_path.is_absolute() ? image_path : yaml_path.parent_path() / image_path;
-
-  map.resolution = reader.Number("resolution");
-  if (!(map.resolution > 0.0) || !std::isfinite(map.resolution)) {
-    Fail(yaml_path, "resolution must be a finite number > 0, got " + Shortest(map.resolution));
-  }
-
-  const YAML::Node origin = reader.Required("origin");
-  if (!origin.IsSequence() || origin.size() != 3) {
-    Fail(yaml_path, "'origin' must be [x, y, yaw]");
-  }
-  map.origin_x = reader.Number(origin[0], "origin x");
-  map.origin_y = reader.Number(origin[1], "origin y");
-  const double yaw = reader.Number(origin[2], "origin yaw");
-  if (!std::isfinite(map.origin_x) || !std::isfinite(map.origin_y) || !std::isfinite(yaw)) {
-    Fail(yaml_path, "'origin' must be finite");
-  }
-  if (std::abs(yaw) > kYawTolerance) {
-    Fail(yaml_path,
-         "rotated maps are not supported (origin yaw " + Shortest(yaw) + ", expected 0)");
-  }
-
-  map.negate = reader.Flag("negate");
-  map.occupied_thresh = reader.Number("occupied_thresh");
-  map.free_thresh = reader.Number("free_thresh");
-  const auto check_threshold = [&](const char* name, double value) {
-    if (!(value >= 0.0 && value <= 1.0)) {
-      Fail(yaml_path, std::string(name) + " must be in [0, 1], got " + Shortest(value));
-    }
-  };
-  check_threshold("occupied_thresh", map.occupied_thresh);
-  check_threshold("free_thresh", map.free_thresh);
-  if (!(map.free_thresh < map.occupied_thresh)) {
-    Fail(yaml_path, "free_thresh (" + Shortest(map.free_thresh) +
-                        ") must be less than occupied_thresh (" + Shortest(map.occupied_thresh) +
-                        ")");
-  }
-
-  const YAML::Node mode = root["mode"];
-  if (mode.IsDefined() && !mode.IsNull()) {
-    const std::string name = mode.IsScalar() ? mode.Scalar() : std::string("a collection");
-    if (name == "trinary") {
-      map.mode = Mode::kTrinary;
-    } else if (name == "scale") {
-      map.mode = Mode::kScale;
-    } else if (name == "raw") {
-      map.mode = Mode::kRaw;
-    } else {
-      Fail(yaml_path, "unknown mode '" + Printable(name) + "' (expected trinary, scale or raw)");
-    }
-  }
-  return map;
 }
 
 // ---------------------------------------------------------------- PGM
@@ -372,11 +291,25 @@ std::uint8_t Classify(const MapYaml& map, int maxval, std::uint16_t value) {
   return OccupancyGrid::kUnknown;
 }
 
+std::string Shortest(double value) {
+  char buf[40];
+  for (int precision = 1; precision <= 17; ++precision) {
+    std::snprintf(buf, sizeof buf, "%.*g", precision, value);
+    if (std::strtod(buf, nullptr) == value) break;
+  }
+  return buf;
+}
+
 }  // namespace
 
 OccupancyGrid LoadMapServerMap(const fs::path& yaml_path) {
   const MapYaml map = ReadMapYaml(yaml_path);
-  const std::string data = ReadFile(map.image, "image");
+  std::string data;
+  try {
+    data = ReadFile(map.image, "image");
+  } catch (const FileError& e) {
+    throw MapError(e.what());
+  }
   const Pgm pgm = PgmParser(map.image, data).Parse();
 
   // The pixel -> cell lookup for every possible value.

@@ -43,9 +43,10 @@
 
 namespace evacsim::engine {
 
-// A map that cannot be read. The message is one line, "FILE: problem", where
-// FILE is the YAML or the image path as given or resolved, e.g.
-// "maps/depot.yaml: unknown mode 'fancy' (expected trinary, scale or raw)".
+// A map that cannot be read. The message is one line, "FILE: problem" or
+// "FILE:LINE: problem", where FILE is the YAML or the image path as given or
+// resolved, e.g.
+// "maps/depot.yaml:6: unknown mode 'fancy' (expected trinary, scale or raw)".
 class MapError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;

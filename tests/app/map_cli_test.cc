@@ -496,7 +496,7 @@ TEST_F(MapCliBadInput, UnreadableYaml) {
 
 TEST_F(MapCliBadInput, UnknownMode) {
   const std::string yaml = Write("mode", MapYaml("mode.pgm", "0.05", "fancy"), P5(Room(20, 20)));
-  ExpectFailsCleanly(Quote(yaml), Out(), {yaml + ": unknown mode 'fancy'"});
+  ExpectFailsCleanly(Quote(yaml), Out(), {yaml + ":2: unknown mode 'fancy'"});
 }
 
 TEST_F(MapCliBadInput, MissingPgm) {
@@ -522,7 +522,7 @@ TEST_F(MapCliBadInput, ResolutionNotPositiveOrNan) {
   for (const std::string resolution : {"0", "-0.05", ".nan"}) {
     SCOPED_TRACE("resolution " + resolution);
     const std::string yaml = Write("res", MapYaml("res.pgm", resolution), P5(Room(20, 20)));
-    ExpectFailsCleanly(Quote(yaml), Out(), {yaml + ": resolution must be a finite number > 0"});
+    ExpectFailsCleanly(Quote(yaml), Out(), {yaml + ":3: 'resolution' must be "});
   }
 }
 

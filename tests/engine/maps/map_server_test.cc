@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "tests/temp_dir.h"
@@ -312,7 +313,8 @@ TEST(MapServerErrors, MalformedYaml) {
   const TempDir dir;
   const fs::path yaml = WriteMap(dir, "image: [m.pgm\nresolution: 0.05\n");
   const std::string message = LoadError(yaml);
-  EXPECT_THAT(message, StartsWith(yaml.string() + ": malformed YAML at line "));
+  EXPECT_THAT(message, StartsWith(yaml.string() + ":2: "));  // the parser's line
+  EXPECT_THAT(message, HasSubstr("sequence"));
   for (const char* text : {"", "just text\n", "- image\n- m.pgm\n"}) {
     WriteMap(dir, text);
     EXPECT_THAT(LoadError(yaml), StartsWith(yaml.string() + ": not a map_server map"));
@@ -334,46 +336,53 @@ TEST(MapServerErrors, MissingKeys) {
     EXPECT_EQ(LoadError(yaml), yaml.string() + ": missing key '" + key + "'");
   }
   const fs::path yaml = WriteMap(dir, MapYaml("m.pgm").replace(0, 12, "image:"));
-  EXPECT_EQ(LoadError(yaml), yaml.string() + ": 'image' has no value");
+  EXPECT_EQ(LoadError(yaml), yaml.string() + ":1: 'image' has no value");
   WriteMap(dir, MapYaml("\"\""));
-  EXPECT_EQ(LoadError(yaml), yaml.string() + ": 'image' is empty");
+  EXPECT_EQ(LoadError(yaml), yaml.string() + ":1: 'image' is empty");
 }
 
 TEST(MapServerErrors, UnknownMode) {
   const TempDir dir;
   const fs::path yaml = WriteMap(dir, MapYaml("m.pgm", "mode: fancy\n"));
   EXPECT_EQ(LoadError(yaml),
-            yaml.string() + ": unknown mode 'fancy' (expected trinary, scale or raw)");
+            yaml.string() + ":7: unknown mode 'fancy' (expected trinary, scale or raw)");
   WriteMap(dir, MapYaml("m.pgm", "mode: Trinary\n"));  // map_server is case-sensitive
   EXPECT_THAT(LoadError(yaml), HasSubstr("unknown mode 'Trinary'"));
 }
 
 TEST(MapServerErrors, BadResolution) {
   const TempDir dir;
-  for (const char* value : {"0", "-0.05", ".nan", ".inf", "-.inf"}) {
+  const std::pair<const char*, const char*> cases[] = {{"0", "must be > 0"},
+                                                       {"-0.05", "must be > 0"},
+                                                       {".nan", "must be a finite number"},
+                                                       {".inf", "must be a finite number"},
+                                                       {"-.inf", "must be a finite number"},
+                                                       {"fine", "must be a number"}};
+  for (const auto& [value, problem] : cases) {
     SCOPED_TRACE(value);
     const fs::path yaml = WriteMap(dir, "image: m.pgm\nresolution: " + std::string(value) +
                                             "\norigin: [0, 0, 0]\n" + kThresholds);
-    EXPECT_THAT(LoadError(yaml),
-                StartsWith(yaml.string() + ": resolution must be a finite number > 0, got "));
+    EXPECT_EQ(LoadError(yaml),
+              yaml.string() + ":2: 'resolution' " + problem + " (got '" + value + "')");
   }
-  const fs::path yaml = WriteMap(
-      dir, "image: m.pgm\nresolution: fine\norigin: [0, 0, 0]\n" + std::string(kThresholds));
-  EXPECT_EQ(LoadError(yaml), yaml.string() + ": 'resolution' must be a number, got 'fine'");
 }
 
 TEST(MapServerErrors, BadOrigin) {
   const TempDir dir;
   const std::string head = "image: m.pgm\nresolution: 0.05\n";
   fs::path yaml = WriteMap(dir, head + "origin: [0, 0]\n" + kThresholds);
-  EXPECT_EQ(LoadError(yaml), yaml.string() + ": 'origin' must be [x, y, yaw]");
+  EXPECT_EQ(
+      LoadError(yaml),
+      yaml.string() + ":3: 'origin' must be [x, y, yaw], a list of 3 numbers (got a list of 2)");
   WriteMap(dir, head + "origin: 0\n" + kThresholds);
-  EXPECT_EQ(LoadError(yaml), yaml.string() + ": 'origin' must be [x, y, yaw]");
+  EXPECT_EQ(LoadError(yaml),
+            yaml.string() + ":3: 'origin' must be [x, y, yaw], a list of 3 numbers (got '0')");
   WriteMap(dir, head + "origin: [0, .nan, 0]\n" + kThresholds);
-  EXPECT_EQ(LoadError(yaml), yaml.string() + ": 'origin' must be finite");
+  EXPECT_EQ(LoadError(yaml),
+            yaml.string() + ":3: 'origin[1]' must be a finite number (got '.nan')");
   WriteMap(dir, head + "origin: [0, 0, 0.5]\n" + kThresholds);
   EXPECT_EQ(LoadError(yaml),
-            yaml.string() + ": rotated maps are not supported (origin yaw 0.5, expected 0)");
+            yaml.string() + ":3: rotated maps are not supported (origin yaw 0.5, expected 0)");
   WriteMap(dir, head + "origin: [1.5, -2, -0.0]\n" + kThresholds);
   EXPECT_EQ(LoadMapServerMap(yaml).origin, Eigen::Vector2d(1.5, -2.0));
 }
@@ -386,14 +395,15 @@ TEST(MapServerErrors, BadThresholdsAndNegate) {
         dir, head + "negate: 0\noccupied_thresh: " + occupied + "\nfree_thresh: " + free + "\n");
   };
   const fs::path yaml = thresholds("1.5", "0.25");
-  EXPECT_EQ(LoadError(yaml), yaml.string() + ": occupied_thresh must be in [0, 1], got 1.5");
+  EXPECT_EQ(LoadError(yaml), yaml.string() + ":5: 'occupied_thresh' must be in [0, 1] (got '1.5')");
   thresholds("0.65", "-0.1");
-  EXPECT_EQ(LoadError(yaml), yaml.string() + ": free_thresh must be in [0, 1], got -0.1");
+  EXPECT_EQ(LoadError(yaml), yaml.string() + ":6: 'free_thresh' must be in [0, 1] (got '-0.1')");
   thresholds(".nan", "0.25");
-  EXPECT_EQ(LoadError(yaml), yaml.string() + ": occupied_thresh must be in [0, 1], got nan");
+  EXPECT_EQ(LoadError(yaml),
+            yaml.string() + ":5: 'occupied_thresh' must be a finite number (got '.nan')");
   thresholds("0.5", "0.7");
   EXPECT_EQ(LoadError(yaml),
-            yaml.string() + ": free_thresh (0.7) must be less than occupied_thresh (0.5)");
+            yaml.string() + ":6: free_thresh (0.7) must be less than occupied_thresh (0.5)");
   thresholds("0.5", "0.5");
   EXPECT_THAT(LoadError(yaml), HasSubstr("must be less than occupied_thresh"));
   thresholds("1", "0.5");  // the extremes are allowed
@@ -402,7 +412,8 @@ TEST(MapServerErrors, BadThresholdsAndNegate) {
   EXPECT_THAT(LoadError(yaml), StartsWith(yaml.string() + ": map has no free cell"));
 
   WriteMap(dir, head + "negate: maybe\noccupied_thresh: 0.65\nfree_thresh: 0.25\n");
-  EXPECT_EQ(LoadError(yaml), yaml.string() + ": 'negate' must be 0, 1, true or false, got 'maybe'");
+  EXPECT_EQ(LoadError(yaml),
+            yaml.string() + ":4: 'negate' must be 0, 1, true or false (got 'maybe')");
 }
 
 TEST(MapServerErrors, MissingImage) {
