@@ -1,7 +1,6 @@
 #include "engine/maps/map_server.h"
 
 #include <Eigen/Core>
-#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -12,6 +11,7 @@
 #include "engine/common/atomic_file.h"
 #include "engine/common/read_file.h"
 #include "engine/common/yaml_reader.h"
+#include "engine/maps/map_image.h"
 
 namespace evacsim::engine {
 
@@ -20,8 +20,6 @@ namespace {
 namespace fs = std::filesystem;
 using guidance::OccupancyGrid;
 
-// Larger images are refused before anything is allocated for them.
-constexpr std::uint64_t kMaxPixels = std::uint64_t{1} << 30;
 // |yaw| up to this is taken as an unrotated map.
 constexpr double kYawTolerance = 1e-9;
 
@@ -123,159 +121,6 @@ MapYaml ReadMapYaml(const fs::path& yaml_path) {
   return map;
 }
 
-[[noreturn]] void Fail(const fs::path& file, const std::string& problem) {
-  throw MapError(file.string() + ": " + problem);
-}
-
-// `text` with anything unprintable escaped, short enough for a message.
-std::string Printable(const std::string& text, size_t max_chars = 40) {
-  std::string out;
-  for (size_t i = 0; i < text.size() && i < max_chars; ++i) {
-    const unsigned char ch = static_cast<unsigned char>(text[i]);
-    if (ch >= 0x20 && ch < 0x7f && ch != '\\') {
-      out += static_cast<char>(ch);
-    } else {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\x%02x", ch);
-      out += buf;
-    }
-  }
-  if (text.size() > max_chars) out += "...";
-  return out;
-}
-
-// ---------------------------------------------------------------- PGM
-
-struct Pgm {
-  int width = 0;
-  int height = 0;
-  int maxval = 0;
-  std::vector<std::uint16_t> pixels;  // row-major from the top row
-};
-
-bool IsSpace(char ch) {
-  return ch == ' ' || ch == '\t' || ch == '\n' || ch == '\r' || ch == '\v' || ch == '\f';
-}
-
-class PgmParser {
- public:
-  PgmParser(const fs::path& file, const std::string& data) : file_(file), data_(data) {}
-
-  Pgm Parse() {
-    if (data_.size() < 2)
-      Fail(file_, "truncated header (" + std::to_string(data_.size()) + " bytes)");
-    const std::string magic = data_.substr(0, 2);
-    if (magic != "P5" && magic != "P2") {
-      Fail(file_, "bad magic number '" + Printable(magic) + "' (expected P5 or P2, a grey PGM)");
-    }
-    const bool binary = magic == "P5";
-    pos_ = 2;
-    if (pos_ < data_.size() && !IsSpace(data_[pos_]) && data_[pos_] != '#') {
-      Fail(file_, "bad magic number '" + Printable(data_.substr(0, 3)) +
-                      "' (expected P5 or P2, a grey PGM)");
-    }
-    Pgm pgm;
-    pgm.width = HeaderNumber("width", 1, 1 << 30);
-    pgm.height = HeaderNumber("height", 1, 1 << 30);
-    pgm.maxval = HeaderNumber("maxval", 1, 65535);
-    const std::uint64_t count = std::uint64_t(pgm.width) * std::uint64_t(pgm.height);
-    if (binary) {
-      // Exactly one whitespace character ends the header.
-      if (pos_ >= data_.size())
-        Fail(file_, "truncated image: 0 of " + std::to_string(count) + " pixels");
-      if (!IsSpace(data_[pos_])) Fail(file_, "malformed header: no whitespace after maxval");
-      ++pos_;
-      const std::uint64_t bytes_per_pixel = pgm.maxval > 255 ? 2 : 1;
-      const std::uint64_t available = (data_.size() - pos_) / bytes_per_pixel;
-      if (available < count) {
-        Fail(file_, "truncated image: " + std::to_string(available) + " of " +
-                        std::to_string(count) + " pixels");
-      }
-      CheckSize(pgm, count);
-      pgm.pixels.resize(count);
-      const auto* bytes = reinterpret_cast<const unsigned char*>(data_.data()) + pos_;
-      for (std::uint64_t i = 0; i < count; ++i) {
-        pgm.pixels[i] = bytes_per_pixel == 2
-                            ? static_cast<std::uint16_t>((bytes[2 * i] << 8) | bytes[2 * i + 1])
-                            : bytes[i];
-      }
-    } else {
-      CheckSize(pgm, count);
-      pgm.pixels.reserve(std::min<std::uint64_t>(count, data_.size() / 2 + 1));
-      for (std::uint64_t i = 0; i < count; ++i) {
-        SkipSpaceAndComments();
-        if (pos_ >= data_.size()) {
-          Fail(file_, "truncated image: " + std::to_string(i) + " of " + std::to_string(count) +
-                          " pixels");
-        }
-        const int value = Number("pixel " + std::to_string(i), 65535);
-        pgm.pixels.push_back(static_cast<std::uint16_t>(value));
-      }
-    }
-    for (std::uint64_t i = 0; i < count; ++i) {
-      if (pgm.pixels[i] > pgm.maxval) {
-        Fail(file_, "pixel value " + std::to_string(pgm.pixels[i]) + " at row " +
-                        std::to_string(i / pgm.width) + ", column " +
-                        std::to_string(i % pgm.width) + " exceeds maxval " +
-                        std::to_string(pgm.maxval));
-      }
-    }
-    return pgm;
-  }
-
- private:
-  void SkipSpaceAndComments() {
-    while (pos_ < data_.size()) {
-      if (IsSpace(data_[pos_])) {
-        ++pos_;
-      } else if (data_[pos_] == '#') {
-        while (pos_ < data_.size() && data_[pos_] != '\n' && data_[pos_] != '\r') ++pos_;
-      } else {
-        break;
-      }
-    }
-  }
-
-  // A decimal number at pos_, at most `max`.
-  int Number(const std::string& what, int max) {
-    const size_t start = pos_;
-    long long value = 0;
-    while (pos_ < data_.size() && data_[pos_] >= '0' && data_[pos_] <= '9') {
-      value = value * 10 + (data_[pos_] - '0');
-      if (value > max) Fail(file_, what + " is too large (at most " + std::to_string(max) + ")");
-      ++pos_;
-    }
-    if (pos_ == start || (pos_ < data_.size() && !IsSpace(data_[pos_]) && data_[pos_] != '#')) {
-      size_t end = pos_;
-      while (end < data_.size() && !IsSpace(data_[end]) && end - start < 20) ++end;
-      Fail(file_, "malformed " + what + " '" + Printable(data_.substr(start, end - start)) +
-                      "' (expected a non-negative integer)");
-    }
-    return static_cast<int>(value);
-  }
-
-  int HeaderNumber(const char* what, int min, int max) {
-    const bool spaced = pos_ < data_.size() && (IsSpace(data_[pos_]) || data_[pos_] == '#');
-    SkipSpaceAndComments();
-    if (pos_ >= data_.size()) Fail(file_, std::string("truncated header: no ") + what);
-    if (!spaced) Fail(file_, std::string("malformed header: no whitespace before ") + what);
-    const int value = Number(what, max);
-    if (value < min) Fail(file_, std::string(what) + " must be at least " + std::to_string(min));
-    return value;
-  }
-
-  void CheckSize(const Pgm& pgm, std::uint64_t count) const {
-    if (count > kMaxPixels) {
-      Fail(file_, "image too large: " + std::to_string(pgm.width) + " x " +
-                      std::to_string(pgm.height) + " pixels");
-    }
-  }
-
-  const fs::path& file_;
-  const std::string& data_;
-  size_t pos_ = 0;
-};
-
 std::uint8_t Classify(const MapYaml& map, int maxval, std::uint16_t value) {
   const double shade = double(value) / double(maxval);
   if (map.mode == Mode::kRaw) {
@@ -304,33 +149,30 @@ std::string Shortest(double value) {
 
 OccupancyGrid LoadMapServerMap(const fs::path& yaml_path) {
   const MapYaml map = ReadMapYaml(yaml_path);
-  std::string data;
-  try {
-    data = ReadFile(map.image, "image");
-  } catch (const FileError& e) {
-    throw MapError(e.what());
-  }
-  const Pgm pgm = PgmParser(map.image, data).Parse();
+  const MapImage image = ReadMapImage(map.image);
 
   // The pixel -> cell lookup for every possible value.
-  std::vector<std::uint8_t> table(std::size_t(pgm.maxval) + 1);
-  for (int v = 0; v <= pgm.maxval; ++v) {
-    table[v] = Classify(map, pgm.maxval, static_cast<std::uint16_t>(v));
+  std::vector<std::uint8_t> table(std::size_t(image.maxval) + 1);
+  for (int v = 0; v <= image.maxval; ++v) {
+    table[v] = Classify(map, image.maxval, static_cast<std::uint16_t>(v));
   }
 
-  OccupancyGrid grid(pgm.width, pgm.height, map.resolution, {map.origin_x, map.origin_y},
+  OccupancyGrid grid(image.width, image.height, map.resolution, {map.origin_x, map.origin_y},
                      OccupancyGrid::kUnknown);
   bool any_free = false;
-  for (int r = 0; r < pgm.height; ++r) {
-    const std::uint16_t* row = pgm.pixels.data() + std::size_t(r) * pgm.width;
-    const int y = pgm.height - 1 - r;
-    for (int c = 0; c < pgm.width; ++c) {
+  for (int r = 0; r < image.height; ++r) {
+    const std::uint16_t* row = image.values.data() + std::size_t(r) * image.width;
+    const int y = image.height - 1 - r;
+    for (int c = 0; c < image.width; ++c) {
       const std::uint8_t cell = table[row[c]];
       grid.at(c, y) = cell;
       any_free |= cell == OccupancyGrid::kFree;
     }
   }
-  if (!any_free) Fail(yaml_path, "map has no free cell (image " + map.image.string() + ")");
+  if (!any_free) {
+    throw MapError(yaml_path.string() + ": map has no free cell (image " + map.image.string() +
+                   ")");
+  }
   return grid;
 }
 

@@ -1,9 +1,10 @@
-// ROS map_server maps (a YAML file and its PGM image): read into the
-// planner's grid, with the semantics of nav2_map_server's map_io (which keeps
-// those of ROS 1 map_server for grey images), and written from a grid.
+// ROS map_server maps (a YAML file and its image): read into the planner's
+// grid, with the semantics of nav2_map_server's map_io (which keeps those of
+// ROS 1 map_server for grey images), and written from a grid.
 //
 // YAML keys, as map_server requires them:
-//   image            the PGM, relative to the YAML's folder unless absolute
+//   image            the PGM or PNG, relative to the YAML's folder unless
+//                    absolute
 //   resolution       metres per cell, finite and > 0
 //   origin           [x, y, yaw]: the map-frame pose of the lower-left pixel;
 //                    yaw must be 0 (|yaw| <= 1e-9 rad), since OccupancyGrid
@@ -14,11 +15,11 @@
 //   mode             optional: trinary (default), scale or raw
 // Other keys are ignored, as map_server ignores them.
 //
-// Images: binary (P5, 8-bit, or 16-bit big-endian when maxval > 255) and ASCII
-// (P2) PGM, with '#' comments in the header. Image row 0 is the top of the map
-// (the largest y): pixel (row r, column c) becomes grid cell (c, height-1-r).
+// Images: grey PGM and PNG, decoded by OpenCV (map_image.h has the formats).
+// Image row 0 is the top of the map (the largest y): pixel (row r, column c)
+// becomes grid cell (c, height-1-r).
 //
-// Cells, with shade = value / maxval:
+// Cells, with shade = value / maxval (a PNG's maxval is 255, or 65535):
 //   trinary, scale: occ = negate ? shade : 1 - shade; occ > occupied_thresh is
 //     kOccupied, occ < free_thresh is kFree, anything else kUnknown. (map_server
 //     scales the values in between to 1..99 in scale mode; the grid has no
@@ -53,8 +54,8 @@ class MapError : public std::runtime_error {
 };
 
 // Throws MapError for a missing or unreadable file, malformed YAML, a missing
-// or invalid key, an unknown mode, a bad PGM (magic number, header, truncated
-// raster, value above maxval) and a map with no free cell.
+// or invalid key, an unknown mode, a bad image (see ReadMapImage) and a map
+// with no free cell.
 guidance::OccupancyGrid LoadMapServerMap(const std::filesystem::path& yaml_path);
 
 // Writes `grid` as a map_server map: the YAML at yaml_path and a binary PGM

@@ -5,11 +5,14 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "tests/shared_data.h"
 #include "tests/temp_dir.h"
 
 namespace evacsim::engine {
@@ -19,11 +22,12 @@ namespace fs = std::filesystem;
 using guidance::OccupancyGrid;
 using ::testing::HasSubstr;
 using testing::ReadText;
+using testing::SharedData;
 using ::testing::StartsWith;
 using testing::TempDir;
 
-const fs::path kDepotYaml = fs::path(EVACSIM_SHARED_DIR) / "data/maps/depot.yaml";
-const fs::path kDepotPgm = fs::path(EVACSIM_SHARED_DIR) / "data/maps/depot.pgm";
+const fs::path kDepotYaml = SharedData("maps/depot.yaml");
+const fs::path kDepotPgm = SharedData("maps/depot.pgm");
 
 // depot.pgm read here without the loader: an 8-bit P5 without comments.
 struct RawPgm {
@@ -45,11 +49,6 @@ RawPgm ReadDepotPgm() {
   pgm.pixels.assign(raster.begin(), raster.end());
   EXPECT_EQ(pgm.pixels.size(), std::size_t(pgm.width) * pgm.height);
   return pgm;
-}
-
-std::string Header(const RawPgm& pgm, const std::string& magic, int maxval) {
-  return magic + "\n" + std::to_string(pgm.width) + " " + std::to_string(pgm.height) + "\n" +
-         std::to_string(maxval) + "\n";
 }
 
 const char kThresholds[] = "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.25\n";
@@ -93,7 +92,8 @@ constexpr std::uint8_t F = OccupancyGrid::kFree;
 constexpr std::uint8_t O = OccupancyGrid::kOccupied;
 constexpr std::uint8_t U = OccupancyGrid::kUnknown;
 
-TEST(MapServer, LoadsDepotWithItsSizeOriginAndOrientation) {
+TEST(MapServerSharedData, LoadsDepotWithItsSizeOriginAndOrientation) {
+  EVACSIM_REQUIRE_SHARED_DATA(kDepotYaml);
   const OccupancyGrid grid = LoadMapServerMap(kDepotYaml);
   EXPECT_EQ(grid.width, 604);
   EXPECT_EQ(grid.height, 307);
@@ -139,7 +139,8 @@ TEST(MapServer, LoadsDepotWithItsSizeOriginAndOrientation) {
 
 // With ROS 1 map_saver's free_thresh (0.196) depot's grey pixels (205) are
 // unknown: the same image through an absolute image path.
-TEST(MapServer, DepotGreyIsUnknownWithRos1Thresholds) {
+TEST(MapServerSharedData, DepotGreyIsUnknownWithRos1Thresholds) {
+  EVACSIM_REQUIRE_SHARED_DATA(kDepotPgm);
   const TempDir dir;
   const fs::path yaml = dir.Write(
       "depot.yaml", "image: " + kDepotPgm.string() +
@@ -158,7 +159,8 @@ TEST(MapServer, DepotGreyIsUnknownWithRos1Thresholds) {
   }
 }
 
-TEST(MapServer, AsciiAndSixteenBitDepotLoadTheSame) {
+TEST(MapServerSharedData, AsciiSixteenBitAndPngDepotLoadTheSame) {
+  EVACSIM_REQUIRE_SHARED_DATA(kDepotYaml);
   const OccupancyGrid expected = LoadMapServerMap(kDepotYaml);
   const RawPgm pgm = ReadDepotPgm();
   const TempDir dir;
@@ -179,7 +181,12 @@ TEST(MapServer, AsciiAndSixteenBitDepotLoadTheSame) {
   dir.Write("wide.pgm", p5);
   dir.Write("wide.yaml", MapYaml("wide.pgm"));
 
-  for (const char* name : {"ascii.yaml", "wide.yaml"}) {
+  // The same pixels as an 8-bit grey PNG.
+  const cv::Mat png(pgm.height, pgm.width, CV_8UC1, const_cast<std::uint8_t*>(pgm.pixels.data()));
+  ASSERT_TRUE(cv::imwrite((dir / "depot.png").string(), png));
+  dir.Write("png.yaml", MapYaml("depot.png"));
+
+  for (const char* name : {"ascii.yaml", "wide.yaml", "png.yaml"}) {
     SCOPED_TRACE(name);
     const OccupancyGrid grid = LoadMapServerMap(dir / name);
     EXPECT_EQ(grid.width, expected.width);
@@ -281,6 +288,71 @@ TEST(MapServer, ShadeIsRelativeToMaxval) {
   dir.Write("m.pgm", "P2\n4 1\n15\n15 0 8 12\n");
   dir.Write("m.yaml", MapYaml("m.pgm"));
   EXPECT_EQ(LoadMapServerMap(dir / "m.yaml").cells, (std::vector<std::uint8_t>{F, O, U, F}));
+  dir.Write("m.pgm", std::string("P5\n4 1\n15\n\x0f\x00\x08\x0c", 14));
+  EXPECT_EQ(LoadMapServerMap(dir / "m.yaml").cells, (std::vector<std::uint8_t>{F, O, U, F}));
+
+  // Exactly v / maxval, in both formats (OpenCV scales ASCII values to
+  // 0..255 when maxval < 255): with maxval 7, v = 1 has occ 6 / 7 = .857143,
+  // below occupied_thresh .858, where 36 / 255 (OpenCV's 1 * 255 / 7) would
+  // be .858824, above it.
+  const std::string yaml =
+      "image: m.pgm\nresolution: 1\norigin: [0, 0, 0]\nnegate: 0\n"
+      "occupied_thresh: 0.858\nfree_thresh: 0.25\n";
+  dir.Write("m.yaml", yaml);
+  dir.Write("m.pgm", "P2\n3 1\n7\n7 0 1\n");
+  EXPECT_EQ(LoadMapServerMap(dir / "m.yaml").cells, (std::vector<std::uint8_t>{F, O, U}));
+  dir.Write("m.pgm", std::string("P5\n3 1\n7\n\x07\x00\x01", 12));
+  EXPECT_EQ(LoadMapServerMap(dir / "m.yaml").cells, (std::vector<std::uint8_t>{F, O, U}));
+}
+
+// Every grey value, as a binary PGM and as 8- and 16-bit grey PNGs (written
+// by OpenCV), read through each mode: the same grids.
+TEST(MapServer, PngMapsLoadTheSameGridsAsPgm) {
+  const TempDir dir;
+  cv::Mat grey(8, 32, CV_8UC1);
+  for (int v = 0; v < 256; ++v) grey.at<std::uint8_t>(v / 32, v % 32) = std::uint8_t(v);
+  dir.Write("m.pgm", "P5\n32 8\n255\n" + std::string(grey.ptr<char>(0), 256));
+  ASSERT_TRUE(cv::imwrite((dir / "m8.png").string(), grey));
+  cv::Mat wide;
+  grey.convertTo(wide, CV_16U, 257.0);  // the same shades
+  ASSERT_TRUE(cv::imwrite((dir / "m16.png").string(), wide));
+  ASSERT_EQ(ReadText(dir / "m16.png").substr(24, 2), std::string("\x10\x00", 2));  // 16-bit grey
+
+  for (const char* options : {"negate: 0\nmode: trinary\n", "negate: 1\nmode: trinary\n",
+                              "negate: 0\nmode: scale\n", "negate: 0\nmode: raw\n"}) {
+    SCOPED_TRACE(options);
+    const auto load = [&](const std::string& image) {
+      dir.Write("m.yaml", "image: " + image +
+                              "\nresolution: 0.1\norigin: [1, 2, 0]\noccupied_thresh: 0.65\n"
+                              "free_thresh: 0.25\n" +
+                              options);
+      return LoadMapServerMap(dir / "m.yaml");
+    };
+    const OccupancyGrid expected = load("m.pgm");
+    EXPECT_GT(Count(expected, F), 0);
+    EXPECT_GT(Count(expected, O), 0);
+    EXPECT_GT(Count(expected, U), 0);
+    for (const char* png : {"m8.png", "m16.png"}) {
+      const OccupancyGrid grid = load(png);
+      EXPECT_EQ(grid.width, 32) << png;
+      EXPECT_EQ(grid.height, 8) << png;
+      EXPECT_EQ(grid.origin, Eigen::Vector2d(1.0, 2.0)) << png;
+      EXPECT_TRUE(grid.cells == expected.cells) << png;
+    }
+  }
+}
+
+// A 1-bit grey PNG: OpenCV widens it to 0 and 255, black and white.
+TEST(MapServer, OneBitPngReadsAsBlackAndWhite) {
+  const TempDir dir;
+  cv::Mat bits(1, 3, CV_8UC1);
+  bits.at<std::uint8_t>(0, 0) = 255;
+  bits.at<std::uint8_t>(0, 1) = 0;
+  bits.at<std::uint8_t>(0, 2) = 255;
+  ASSERT_TRUE(cv::imwrite((dir / "m.png").string(), bits, {cv::IMWRITE_PNG_BILEVEL, 1}));
+  ASSERT_EQ(ReadText(dir / "m.png")[24], 1);  // bit depth
+  dir.Write("m.yaml", MapYaml("m.png"));
+  EXPECT_EQ(LoadMapServerMap(dir / "m.yaml").cells, (std::vector<std::uint8_t>{F, O, F}));
 }
 
 // ------------------------------------------------------------ bad input
@@ -431,32 +503,37 @@ TEST(MapServerErrors, BadMagicNumber) {
   const fs::path pgm = dir / "m.pgm";
   const fs::path yaml = WriteMap(dir, MapYaml("m.pgm"), "P6\n1 1\n255\n\x01\x02\x03");
   EXPECT_EQ(LoadError(yaml),
-            pgm.string() + ": bad magic number 'P6' (expected P5 or P2, a grey PGM)");
-  WriteMap(dir, MapYaml("m.pgm"), std::string("\x89PNG\r\n\x1a\n", 8));
+            pgm.string() + ": bad magic number 'P6' (expected P5 or P2, a grey PGM, or a PNG)");
+  WriteMap(dir, MapYaml("m.pgm"), "GIF89a");
   EXPECT_EQ(LoadError(yaml),
-            pgm.string() + ": bad magic number '\\x89P' (expected P5 or P2, a grey PGM)");
+            pgm.string() + ": bad magic number 'GI' (expected P5 or P2, a grey PGM, or a PNG)");
+  WriteMap(dir, MapYaml("m.pgm"), std::string("\x89PNX", 5));
+  EXPECT_THAT(LoadError(yaml), HasSubstr(": bad magic number '\\x89P'"));
   WriteMap(dir, MapYaml("m.pgm"), "P55 1 1 255 0");
   EXPECT_THAT(LoadError(yaml), HasSubstr(": bad magic number 'P55'"));
   WriteMap(dir, MapYaml("m.pgm"), "");
   EXPECT_EQ(LoadError(yaml), pgm.string() + ": truncated header (0 bytes)");
 }
 
+// A 604 x 307 binary PGM header and `pixels` bytes of raster.
+std::string TruncatedP5(std::size_t pixels) {
+  return "P5\n604 307\n255\n" + std::string(pixels, '\xfe');
+}
+
 TEST(MapServerErrors, TruncatedImage) {
   const TempDir dir;
   const fs::path pgm = dir / "x.pgm";
-  const RawPgm depot = ReadDepotPgm();
-  ASSERT_EQ(depot.pixels.size(), 185428u);
-  const std::string raster(reinterpret_cast<const char*>(depot.pixels.data()), 1200);
-  dir.Write("x.pgm", Header(depot, "P5", 255) + raster);
+  dir.Write("x.pgm", TruncatedP5(1200));
   const fs::path yaml = dir.Write("x.yaml", MapYaml("x.pgm"));
   EXPECT_EQ(LoadError(yaml), pgm.string() + ": truncated image: 1200 of 185428 pixels");
 
   dir.Write("x.pgm", "P5\n3 1\n65535\n\x01\x02\x03\x04\x05");  // 2.5 16-bit pixels
   EXPECT_EQ(LoadError(yaml), pgm.string() + ": truncated image: 2 of 3 pixels");
-  dir.Write("x.pgm", "P2\n3 2\n255\n0 1 2\n3 4\n");
-  EXPECT_EQ(LoadError(yaml), pgm.string() + ": truncated image: 5 of 6 pixels");
   dir.Write("x.pgm", "P5\n604 307\n255");
   EXPECT_EQ(LoadError(yaml), pgm.string() + ": truncated image: 0 of 185428 pixels");
+  // An ASCII raster is OpenCV's to count.
+  dir.Write("x.pgm", "P2\n3 2\n255\n0 1 2\n3 4\n");
+  EXPECT_EQ(LoadError(yaml), pgm.string() + ": cannot decode the pixels (truncated or malformed)");
 }
 
 TEST(MapServerErrors, TruncatedOrMalformedHeader) {
@@ -473,12 +550,68 @@ TEST(MapServerErrors, TruncatedOrMalformedHeader) {
   EXPECT_EQ(LoadError(yaml), pgm.string() + ": width must be at least 1");
   WriteMap(dir, MapYaml("m.pgm"), "P2\n1 1\n70000\n0\n");
   EXPECT_EQ(LoadError(yaml), pgm.string() + ": maxval is too large (at most 65535)");
-  WriteMap(dir, MapYaml("m.pgm"), "P2\n3 1\n255\n0 300 2\n");
-  EXPECT_EQ(LoadError(yaml),
-            pgm.string() + ": pixel value 300 at row 0, column 1 exceeds maxval 255");
   WriteMap(dir, MapYaml("m.pgm"), "P2\n3 1\n255\n0 -1 2\n");
+  EXPECT_EQ(LoadError(yaml), pgm.string() + ": cannot decode the pixels (truncated or malformed)");
+}
+
+TEST(MapServerErrors, ValueAboveMaxval) {
+  const TempDir dir;
+  const fs::path pgm = dir / "m.pgm";
+  const fs::path yaml =
+      WriteMap(dir, MapYaml("m.pgm"), std::string("P5\n3 1\n15\n\x00\xc8\x0f", 13));
   EXPECT_EQ(LoadError(yaml),
-            pgm.string() + ": malformed pixel 1 '-1' (expected a non-negative integer)");
+            pgm.string() + ": pixel value 200 at row 0, column 1 exceeds maxval 15");
+  WriteMap(dir, MapYaml("m.pgm"), std::string("P5\n2 1\n1000\n\x03\xe8\x03\xe9", 16));
+  EXPECT_EQ(LoadError(yaml),
+            pgm.string() + ": pixel value 1001 at row 0, column 1 exceeds maxval 1000");
+  // OpenCV reads an ASCII value above maxval as maxval: 300 is white here.
+  WriteMap(dir, MapYaml("m.pgm"), "P2\n3 1\n255\n0 300 2\n");
+  EXPECT_EQ(LoadMapServerMap(yaml).cells, (std::vector<std::uint8_t>{O, F, O}));
+}
+
+// The size comes from the header: a huge image is refused before its pixels
+// are read or allocated (these files have none).
+TEST(MapServerErrors, ImageTooLarge) {
+  const TempDir dir;
+  const fs::path image = dir / "m.pgm";
+  const fs::path yaml = WriteMap(dir, MapYaml("m.pgm"), "P5\n40000 40000\n255\n");
+  EXPECT_THAT(LoadError(yaml),
+              StartsWith(image.string() + ": image too large: 40000 x 40000 pixels"));
+  WriteMap(dir, MapYaml("m.pgm"), "P2\n40000 40000\n255\n");
+  EXPECT_THAT(LoadError(yaml),
+              StartsWith(image.string() + ": image too large: 40000 x 40000 pixels"));
+  WriteMap(dir, MapYaml("m.pgm"), "P5\n2000000 1\n255\n");  // too wide for OpenCV
+  EXPECT_THAT(LoadError(yaml),
+              StartsWith(image.string() + ": image too large: 2000000 x 1 pixels"));
+
+  // A PNG's signature and IHDR: 40000 x 40000, 8-bit grey.
+  std::string png("\x89PNG\r\n\x1a\n\0\0\0\x0dIHDR\0\0\x9c\x40\0\0\x9c\x40\x08\0\0\0\0", 29);
+  png += std::string(4, '\0');  // a CRC, never checked this far
+  WriteMap(dir, MapYaml("m.pgm"), png);
+  EXPECT_THAT(LoadError(yaml),
+              StartsWith(image.string() + ": image too large: 40000 x 40000 pixels"));
+}
+
+TEST(MapServerErrors, BadPng) {
+  const TempDir dir;
+  const fs::path image = dir / "m.png";
+  const fs::path yaml = dir.Write("m.yaml", MapYaml("m.png"));
+  // Colour: map_saver writes grey images, and so must the user.
+  ASSERT_TRUE(cv::imwrite(image.string(), cv::Mat(4, 4, CV_8UC3, cv::Scalar(254, 254, 254))));
+  EXPECT_EQ(LoadError(yaml),
+            image.string() +
+                ": PNG colour type 2 is not supported (expected a grey image, colour type 0)");
+
+  ASSERT_TRUE(cv::imwrite(image.string(), cv::Mat(40, 40, CV_8UC1, cv::Scalar(254))));
+  const std::string whole = ReadText(image);
+  dir.Write("m.png", whole.substr(0, whole.size() / 2));
+  EXPECT_EQ(LoadError(yaml),
+            image.string() + ": cannot decode the pixels (truncated or malformed)");
+  dir.Write("m.png", whole.substr(0, 20));
+  EXPECT_EQ(LoadError(yaml), image.string() + ": truncated PNG header (20 bytes)");
+  dir.Write("m.png", whole.substr(0, 8) + std::string("\0\0\0\x0dIHDX", 8) + whole.substr(16));
+  EXPECT_EQ(LoadError(yaml),
+            image.string() + ": malformed PNG header: it does not start with IHDR");
 }
 
 TEST(MapServerErrors, NoFreeCell) {
