@@ -12,7 +12,7 @@
 #include "engine/maps/map_server.h"
 #include "engine/maps/offline_map_json.h"
 #include "engine/pictures/offline_map_picture.h"
-#include "engine/pictures/png_writer.h"
+#include "engine/pictures/png.h"
 #include "guidance/mapping/offline_map.h"
 
 namespace evacsim::app {

@@ -1,10 +1,11 @@
-# Top-down pictures of maps and trials, and the trial video.
+# Top-down pictures of maps and trials (drawn on OpenCV canvases), their PNG
+# bytes, and the trial video.
 evacsim_library(evacsim_pictures engine/pictures
+  canvas.cc
   map_picture.cc
   offline_map_picture.cc
-  png_writer.cc
-  raster.cc
+  png.cc
   trial_picture.cc)
 target_link_libraries(evacsim_pictures
-  PUBLIC evacsim_sim evacsim_guidance_mapping
-  PRIVATE evacsim_common ZLIB::ZLIB)
+  PUBLIC evacsim_sim evacsim_guidance_mapping opencv_core
+  PRIVATE evacsim_common opencv_imgproc opencv_imgcodecs)

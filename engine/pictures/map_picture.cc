@@ -4,8 +4,11 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace evacsim::engine {
 
@@ -65,11 +68,11 @@ std::pair<int, int> Span(double lo, double hi, int n) {
 }
 
 // Paints the cells; where cells share a pixel (downscaling) the darkest wins.
-void DrawCells(Raster& image, const Layout& layout, const OccupancyGrid& grid,
+void DrawCells(cv::Mat& image, const Layout& layout, const OccupancyGrid& grid,
                const OccupancyGrid* inflated) {
   enum Rank : std::uint8_t { kNone, kFreeRank, kInflatedRank, kUnknownRank, kOccupiedRank };
-  const int w = image.width();
-  const int h = image.height();
+  const int w = image.cols;
+  const int h = image.rows;
   std::vector<std::uint8_t> rank(std::size_t(w) * h, kNone);
   const double s = layout.pixels_per_cell;
   for (int cy = 0; cy < grid.height; ++cy) {
@@ -89,10 +92,13 @@ void DrawCells(Raster& image, const Layout& layout, const OccupancyGrid& grid,
       }
     }
   }
-  constexpr std::array<Rgb, 5> kColorOfRank = {colors::kFree, colors::kFree, colors::kInflated,
-                                               colors::kUnknown, colors::kOccupied};
+  const auto bgr = [](Rgb c) { return cv::Vec3b(c.b, c.g, c.r); };
+  const std::array<cv::Vec3b, 5> kColorOfRank = {bgr(colors::kFree), bgr(colors::kFree),
+                                                 bgr(colors::kInflated), bgr(colors::kUnknown),
+                                                 bgr(colors::kOccupied)};
   for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) image.Set(x, y, kColorOfRank[rank[std::size_t(y) * w + x]]);
+    cv::Vec3b* row = image.ptr<cv::Vec3b>(y);
+    for (int x = 0; x < w; ++x) row[x] = kColorOfRank[rank[std::size_t(y) * w + x]];
   }
 }
 
@@ -105,23 +111,27 @@ std::vector<Eigen::Vector2d> ToPixels(const PixelFrame& frame,
 }
 
 // A filled dot with a dark ring, so that it stands out on white and on grey.
-void DrawMarker(Raster& image, const Eigen::Vector2d& pixel, double radius, Rgb color) {
+void DrawMarker(cv::Mat& image, const Eigen::Vector2d& pixel, double radius, Rgb color) {
   FillCircle(image, pixel, radius + 1.0, colors::kOutline);
   FillCircle(image, pixel, radius, color);
 }
 
 // A red dot at the goal with a pennant flying from a pole above it.
-void DrawGoalFlag(Raster& image, const Eigen::Vector2d& pixel, int unit) {
-  const int x = static_cast<int>(std::floor(pixel.x()));
-  const int y = static_cast<int>(std::floor(pixel.y()));
-  const int pole = 10 * unit;
-  FillRect(image, x, y - pole, x + unit, y, colors::kOutline);
-  const int flag_h = 5 * unit;
-  const int flag_w = 7 * unit;
-  for (int row = 0; row < flag_h; ++row) {  // a triangle pointing right
-    const int half = flag_h / 2;
-    const int reach = flag_w * (half + 1 - std::abs(row - half)) / (half + 1);
-    FillRect(image, x + unit, y - pole + row, x + unit + reach, y - pole + row + 1, colors::kGoal);
+void DrawGoalFlag(cv::Mat& image, const Eigen::Vector2d& pixel, int unit) {
+  // Far off the canvas only the marker is tried (it clips; int pixels could overflow).
+  if (pixel.allFinite() && pixel.cwiseAbs().maxCoeff() < 4.0 * kMaxCanvasSide) {
+    const int x = static_cast<int>(std::floor(pixel.x()));
+    const int y = static_cast<int>(std::floor(pixel.y()));
+    const int pole = 10 * unit;
+    // A triangle pointing right, from the top of the pole (OpenCV's integer
+    // points are pixel centres), then the pole over its anti-aliased edge.
+    const int flag_h = 5 * unit;
+    const int flag_w = 7 * unit;
+    const cv::Point triangle[] = {{x + unit, y - pole},
+                                  {x + unit + flag_w - 1, y - pole + flag_h / 2},
+                                  {x + unit, y - pole + flag_h - 1}};
+    cv::fillConvexPoly(image, triangle, 3, ToScalar(colors::kGoal), cv::LINE_AA);
+    cv::rectangle(image, cv::Rect(x, y - pole, unit, pole), ToScalar(colors::kOutline), cv::FILLED);
   }
   DrawMarker(image, pixel, 2.5 * unit, colors::kGoal);
 }
@@ -132,67 +142,77 @@ struct LegendEntry {
   std::string label;
 };
 
+// How many pixels of `box` are not white.
+long long Drawn(const cv::Mat& image, const cv::Rect& box) {
+  cv::Mat white;
+  cv::inRange(image(box), ToScalar(colors::kFree), ToScalar(colors::kFree), white);
+  return box.area() - cv::countNonZero(white);
+}
+
 // The legend box in the corner where it covers the fewest drawn (non-white)
 // pixels, and above all the fewest `keep_clear` pixels (the start, the exit
 // and the paths, which a reader must see); none if it would take more than
 // half the picture either way.
-void DrawLegend(Raster& image, const std::vector<LegendEntry>& entries, int unit,
+void DrawLegend(cv::Mat& image, const std::vector<LegendEntry>& entries, int unit,
                 const std::vector<Eigen::Vector2d>& keep_clear) {
-  for (int scale = std::clamp(std::min(image.width(), image.height()) / 300, 1, 3); scale >= 1;
-       --scale) {
+  for (int scale = std::clamp(std::min(image.cols, image.rows) / 300, 1, 3); scale >= 1; --scale) {
+    const double font = 0.3 * scale;  // capitals about 7 * scale pixels high
     const int pad = 3 * scale;
     const int dot_r = 3 * scale;
     const int swatch_w = 4 * dot_r;
-    const int row_h = std::max(TextHeight(scale), 2 * dot_r + 2) + 2 * scale;
     int text_w = 0;
-    for (const LegendEntry& e : entries) text_w = std::max(text_w, TextWidth(e.label, scale));
+    int text_h = 0;
+    for (const LegendEntry& e : entries) {
+      const cv::Size size = TextSize(e.label, font);
+      text_w = std::max(text_w, size.width);
+      text_h = std::max(text_h, size.height);
+    }
+    const int row_h = std::max(text_h, 2 * dot_r + 2) + 2 * scale;
     const int box_w = pad + swatch_w + pad + text_w + pad;
     const int box_h = pad + int(entries.size()) * row_h + pad;
     const int margin = 2 * scale;
-    if (2 * (box_w + margin) > image.width() || 2 * (box_h + margin) > image.height()) continue;
+    if (2 * (box_w + margin) > image.cols || 2 * (box_h + margin) > image.rows) continue;
 
     // Top right, top left, bottom right, bottom left: ties go to the first.
-    const std::array<std::pair<int, int>, 4> corners = {{
-        {image.width() - margin - box_w, margin},
+    const std::array<cv::Point, 4> corners = {{
+        {image.cols - margin - box_w, margin},
         {margin, margin},
-        {image.width() - margin - box_w, image.height() - margin - box_h},
-        {margin, image.height() - margin - box_h},
+        {image.cols - margin - box_w, image.rows - margin - box_h},
+        {margin, image.rows - margin - box_h},
     }};
     long long best = -1;
-    std::pair<int, int> at = corners[0];
-    for (const auto& [cx, cy] : corners) {
-      long long covered = 0;
-      for (int y = cy; y < cy + box_h; ++y) {
-        for (int x = cx; x < cx + box_w; ++x) covered += image.at(x, y) != colors::kFree;
-      }
+    cv::Point at = corners[0];
+    for (const cv::Point& corner : corners) {
+      long long covered = Drawn(image, cv::Rect(corner, cv::Size(box_w, box_h)));
       // One hidden point of a path outweighs any amount of map.
       const long long area = (long long)(box_w + 2 * margin) * (box_h + 2 * margin);
       for (const Eigen::Vector2d& p : keep_clear) {
-        const bool inside = p.x() >= cx - margin && p.x() < cx + box_w + margin &&
-                            p.y() >= cy - margin && p.y() < cy + box_h + margin;
+        const bool inside = p.x() >= corner.x - margin && p.x() < corner.x + box_w + margin &&
+                            p.y() >= corner.y - margin && p.y() < corner.y + box_h + margin;
         covered += inside ? area : 0;
       }
       if (best < 0 || covered < best) {
         best = covered;
-        at = {cx, cy};
+        at = corner;
       }
     }
-    const auto [x0, y0] = at;
-    FillRect(image, x0, y0, x0 + box_w, y0 + box_h, colors::kFree);
-    DrawRect(image, x0, y0, x0 + box_w, y0 + box_h, colors::kOutline);
+    const cv::Rect box(at, cv::Size(box_w, box_h));
+    cv::rectangle(image, box, ToScalar(colors::kFree), cv::FILLED);
+    cv::rectangle(image, box, ToScalar(colors::kOutline), 1);
     for (std::size_t i = 0; i < entries.size(); ++i) {
       const LegendEntry& e = entries[i];
-      const int top = y0 + pad + int(i) * row_h;
+      const int top = at.y + pad + int(i) * row_h;
       const double mid = top + 0.5 * row_h;
-      const double swatch_x = x0 + pad + 0.5 * swatch_w;
+      const double swatch_x = at.x + pad + 0.5 * swatch_w;
       if (e.kind == LegendEntry::kDot) {
         DrawMarker(image, {swatch_x, mid}, dot_r, e.color);
       } else {
-        DrawLine(image, {x0 + pad + 0.0, mid}, {x0 + pad + double(swatch_w), mid}, e.color,
+        DrawLine(image, {at.x + pad + 0.0, mid}, {at.x + pad + double(swatch_w), mid}, e.color,
                  std::max(2, unit));
       }
-      DrawText(image, x0 + pad + swatch_w + pad, top + (row_h - TextHeight(scale)) / 2, e.label,
-               colors::kOutline, scale);
+      const cv::Size size = TextSize(e.label, font);
+      DrawText(image, {at.x + pad + swatch_w + pad, top + (row_h - size.height) / 2}, e.label,
+               colors::kOutline, font);
     }
     return;
   }
@@ -226,7 +246,8 @@ PixelFrame MapPictureFrame(const OccupancyGrid& grid, int max_pixels) {
   return MakeLayout(grid, max_pixels).frame;
 }
 
-Raster DrawMapPicture(const OccupancyGrid& grid, const MapPictureContent& content, int max_pixels) {
+cv::Mat DrawMapPicture(const OccupancyGrid& grid, const MapPictureContent& content,
+                       int max_pixels) {
   const Layout layout = MakeLayout(grid, max_pixels);
   if (content.inflated != nullptr) {
     ValidateGrid(*content.inflated, "inflated grid");
@@ -253,12 +274,12 @@ Raster DrawMapPicture(const OccupancyGrid& grid, const MapPictureContent& conten
   }
 
   const PixelFrame& frame = layout.frame;
-  Raster image(layout.width, frame.height, colors::kFree);
+  cv::Mat image = MakeCanvas(layout.width, frame.height, colors::kFree);
   DrawCells(image, layout, grid, content.inflated);
 
   // Marker sizes grow with the picture: 1 up to 1200 pixels, 2 up to 2000, ...
   const int unit =
-      std::max(1, static_cast<int>(std::lround(std::max(image.width(), image.height()) / 800.0)));
+      std::max(1, static_cast<int>(std::lround(std::max(image.cols, image.rows) / 800.0)));
 
   for (const auto& [a, b] : content.edges) {
     DrawLine(image, frame.ToPixel(content.nodes[a]), frame.ToPixel(content.nodes[b]),
@@ -270,7 +291,7 @@ Raster DrawMapPicture(const OccupancyGrid& grid, const MapPictureContent& conten
   for (const Eigen::Vector2d& node : content.nodes) {
     FillCircle(image, frame.ToPixel(node), 1.5 * unit, colors::kNode);
   }
-  DrawPolyline(image, ToPixels(frame, content.route), colors::kRoute, 2 * unit + 1);
+  DrawPolyline(image, ToPixels(frame, content.route), colors::kRoute, 2 * unit);
   DrawPolyline(image, ToPixels(frame, content.human_path), colors::kHumanPath, unit + 1);
   DrawPolyline(image, ToPixels(frame, content.uav_path), colors::kUavPath, unit + 1);
   for (std::size_t i = 0; i < content.turns.size(); ++i) {

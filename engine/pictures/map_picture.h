@@ -11,7 +11,7 @@
 #include <utility>
 #include <vector>
 
-#include "engine/pictures/raster.h"
+#include "engine/pictures/canvas.h"
 #include "guidance/mapping/ellipse.h"
 #include "guidance/mapping/occupancy_grid.h"
 
@@ -76,14 +76,13 @@ Rgb EllipseColor(std::size_t index);
 // max_pixels < 1.
 PixelFrame MapPictureFrame(const guidance::OccupancyGrid& grid, int max_pixels = 1600);
 
-// The picture, with MapPictureFrame's size and transform: the top row is the
-// largest y. Free cells white, occupied dark grey, unknown mid grey (when
-// downscaling, a pixel shows the darkest cell it covers, so thin walls stay);
-// then the graph edges, ellipses, nodes, route, paths, turning points, start,
-// goal and legend, in that order. Throws std::invalid_argument on bad input:
-// see MapPictureFrame, and an edge index out of range, an unknown turn type,
-// a malformed ellipse, or an inflated grid of another size.
-Raster DrawMapPicture(const guidance::OccupancyGrid& grid, const MapPictureContent& content,
-                      int max_pixels = 1600);
+// The picture (a canvas, see canvas.h), with MapPictureFrame's size and
+// transform: the top row is the largest y. Free cells white, occupied dark grey, unknown mid grey
+// (when downscaling, a pixel shows the darkest cell it covers, so thin walls stay); then the graph
+// edges, ellipses, nodes, route, paths, turning points, start, goal and legend, in that order.
+// Throws std::invalid_argument on bad input: see MapPictureFrame, and an edge index out of range,
+// an unknown turn type, a malformed ellipse, or an inflated grid of another size.
+cv::Mat DrawMapPicture(const guidance::OccupancyGrid& grid, const MapPictureContent& content,
+                       int max_pixels = 1600);
 
 }  // namespace evacsim::engine

@@ -9,6 +9,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 #include <stdexcept>
 #include <string>
 #include <system_error>
@@ -51,7 +53,7 @@ bool HasUav(const TrialResult& result) {
 
 }  // namespace
 
-Raster DrawTrialPicture(const TrialSetup& setup, const TrialResult& result, int max_pixels) {
+cv::Mat DrawTrialPicture(const TrialSetup& setup, const TrialResult& result, int max_pixels) {
   guidance::OccupancyGrid inflated;
   MapPictureContent c = Background(setup, &inflated);
   c.human_path.push_back(setup.config.human_start.position);
@@ -87,7 +89,7 @@ class FfmpegPipe {
     const std::string path = out.string();
     std::vector<const char*> argv = {
         "ffmpeg",     "-nostdin",   "-loglevel", "error",     "-y",         "-f",
-        "rawvideo",   "-pix_fmt",   "rgb24",     "-s",        size.c_str(), "-r",
+        "rawvideo",   "-pix_fmt",   "bgr24",     "-s",        size.c_str(), "-r",
         rate.c_str(), "-i",         "pipe:0",    "-c:v",      "libx264",    "-preset",
         "veryfast",   "-pix_fmt",   "yuv420p",   "-movflags", "+faststart", "-f",
         "mp4",        path.c_str(), nullptr};
@@ -111,11 +113,12 @@ class FfmpegPipe {
     if (fd_ >= 0 || pid_ > 0) Finish();
   }
 
-  // False once ffmpeg has stopped reading (it failed).
-  bool Write(const std::vector<std::uint8_t>& bytes) {
+  // False once ffmpeg has stopped reading (it failed). `frame` is continuous.
+  bool Write(const cv::Mat& frame) {
+    const size_t size = frame.total() * frame.elemSize();
     size_t done = 0;
-    while (done < bytes.size()) {
-      const ssize_t n = write(fd_, bytes.data() + done, bytes.size() - done);
+    while (done < size) {
+      const ssize_t n = write(fd_, frame.data + done, size - done);
       if (n < 0 && errno == EINTR) continue;
       if (n <= 0) return false;
       done += size_t(n);
@@ -149,7 +152,10 @@ class IgnoreSigpipe {
   void (*old_)(int);
 };
 
-void DrawPerson(Raster& image, const PixelFrame& frame, const Pose2& pose,
+// The font scale of the clock in the video's top-left corner.
+constexpr double kClockScale = 0.6;
+
+void DrawPerson(cv::Mat& image, const PixelFrame& frame, const Pose2& pose,
                 const ConeHumanParams& params) {
   const Eigen::Vector2d at = frame.ToPixel(pose.position);
   // The cone of view, drawn 2 m long (its full range would cover the map).
@@ -157,7 +163,7 @@ void DrawPerson(Raster& image, const PixelFrame& frame, const Pose2& pose,
   for (double side : {-1.0, 1.0}) {
     const double a = pose.yaw + side * half;
     const Eigen::Vector2d tip = pose.position + 2.0 * Eigen::Vector2d(std::cos(a), std::sin(a));
-    DrawLine(image, at, frame.ToPixel(tip), map_colors::kHumanPath, 1.0);
+    DrawLine(image, at, frame.ToPixel(tip), map_colors::kHumanPath);
   }
   FillCircle(image, at, std::max(3.0, 0.3 / frame.metres_per_pixel), map_colors::kHumanPath);
 }
@@ -171,44 +177,44 @@ void WriteTrialVideo(const TrialSetup& setup, const TrialResult& result, const f
   guidance::OccupancyGrid inflated;
   MapPictureContent content = Background(setup, &inflated);
   content.legend = false;
-  const Raster background = DrawMapPicture(*setup.grid, content, options.max_pixels);
+  const cv::Mat background = DrawMapPicture(*setup.grid, content, options.max_pixels);
   const PixelFrame frame = MapPictureFrame(*setup.grid, options.max_pixels);
   // H.264 in yuv420p needs even sides: the frame is padded by a white pixel.
-  const int width = background.width() + background.width() % 2;
-  const int height = background.height() + background.height() % 2;
-  Raster trails(width, height);
-  for (int y = 0; y < background.height(); ++y) {
-    for (int x = 0; x < background.width(); ++x) trails.Set(x, y, background.at(x, y));
-  }
+  cv::Mat trails;
+  cv::copyMakeBorder(background, trails, 0, background.rows % 2, 0, background.cols % 2,
+                     cv::BORDER_CONSTANT, ToScalar(map_colors::kFree));
 
   const fs::path tmp = file.parent_path() / ("." + file.filename().string() + ".partial.mp4");
   IgnoreSigpipe ignore_sigpipe;
-  FfmpegPipe ffmpeg(width, height, options.speed / setup.config.dt_s, tmp);
+  FfmpegPipe ffmpeg(trails.cols, trails.rows, options.speed / setup.config.dt_s, tmp);
   const bool uav = HasUav(result);
   const double uav_radius = std::max(3.0, 0.25 / frame.metres_per_pixel);
   Pose2 human = setup.config.human_start;
   Eigen::Vector2d drone = setup.config.uav_start.head<2>();
   bool ok = true;
+  cv::Mat image;
   for (const TrialStep& s : result.steps) {
     DrawLine(trails, frame.ToPixel(human.position), frame.ToPixel(s.human.position),
-             map_colors::kHumanPath, 2.0);
+             map_colors::kHumanPath, 2);
     if (uav) {
       DrawLine(trails, frame.ToPixel(drone), frame.ToPixel(s.uav.head<2>()), map_colors::kUavPath,
-               2.0);
+               2);
     }
     human = s.human;
     drone = s.uav.head<2>();
-    Raster image = trails;
+    trails.copyTo(image);
     if (uav && s.visible) {
-      DrawLine(image, frame.ToPixel(human.position), frame.ToPixel(drone), Rgb{0, 190, 0}, 1.0);
+      DrawLine(image, frame.ToPixel(human.position), frame.ToPixel(drone), Rgb{0, 190, 0});
     }
     DrawPerson(image, frame, human, setup.config.human);
     if (uav) FillCircle(image, frame.ToPixel(drone), uav_radius, map_colors::kUavPath);
     char label[64];
-    std::snprintf(label, sizeof label, "T = %.1f S", s.t + setup.config.dt_s);
-    FillRect(image, 4, 4, 12 + TextWidth(label, 2), 12 + TextHeight(2), Rgb{255, 255, 255});
-    DrawText(image, 8, 8, label, map_colors::kOutline, 2);
-    if (!(ok = ffmpeg.Write(image.pixels()))) break;
+    std::snprintf(label, sizeof label, "t = %.1f s", s.t + setup.config.dt_s);
+    const cv::Size text = TextSize(label, kClockScale);
+    cv::rectangle(image, cv::Rect(4, 4, text.width + 8, text.height + 8),
+                  ToScalar(map_colors::kFree), cv::FILLED);
+    DrawText(image, {8, 8}, label, map_colors::kOutline, kClockScale);
+    if (!(ok = ffmpeg.Write(image))) break;
   }
   const int status = ffmpeg.Finish();
   std::error_code ec;

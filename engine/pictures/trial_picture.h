@@ -3,9 +3,9 @@
 #pragma once
 
 #include <filesystem>
+#include <opencv2/core.hpp>
 
 #include "engine/pictures/map_picture.h"
-#include "engine/pictures/raster.h"
 #include "engine/sim/trial.h"
 #include "engine/sim/trial_setup.h"
 
@@ -13,7 +13,7 @@ namespace evacsim::engine {
 
 // trajectory.png: the background with the human path in black and the UAV
 // path in red (a hand-off trial has no UAV path).
-Raster DrawTrialPicture(const TrialSetup& setup, const TrialResult& result, int max_pixels = 1600);
+cv::Mat DrawTrialPicture(const TrialSetup& setup, const TrialResult& result, int max_pixels = 1600);
 
 struct VideoOptions {
   double speed = 2.0;     // simulated seconds per video second

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
+#include <opencv2/core.hpp>
 #include <stdexcept>
 #include <string>
 
@@ -28,15 +29,15 @@ MapPictureContent NoLegend() {
   return content;
 }
 
-Rgb PixelAt(const Raster& image, const PixelFrame& frame, const Eigen::Vector2d& p) {
+Rgb PixelAt(const cv::Mat& image, const PixelFrame& frame, const Eigen::Vector2d& p) {
   const Eigen::Vector2i px = frame.PixelOf(p);
-  return image.at(px.x(), px.y());
+  return ColorAt(image, px.x(), px.y());
 }
 
-int CountColor(const Raster& image, Rgb c) {
+int CountColor(const cv::Mat& image, Rgb c) {
   int n = 0;
-  for (int y = 0; y < image.height(); ++y) {
-    for (int x = 0; x < image.width(); ++x) n += image.at(x, y) == c;
+  for (int y = 0; y < image.rows; ++y) {
+    for (int x = 0; x < image.cols; ++x) n += ColorAt(image, x, y) == c;
   }
   return n;
 }
@@ -48,17 +49,17 @@ TEST(MapPictureFrame, ScalesToFitMaxPixels) {
   EXPECT_DOUBLE_EQ(frame.metres_per_pixel, 0.025);
   EXPECT_EQ(frame.height, 614);
   EXPECT_EQ(frame.origin, depot.origin);
-  const Raster image = DrawMapPicture(depot, {});
-  EXPECT_EQ(image.width(), 1208);
-  EXPECT_EQ(image.height(), 614);
+  const cv::Mat image = DrawMapPicture(depot, {});
+  EXPECT_EQ(image.cols, 1208);
+  EXPECT_EQ(image.rows, 614);
 
   // Exactly the limit: 1 pixel per cell; larger: a fraction.
   EXPECT_DOUBLE_EQ(MapPictureFrame(OccupancyGrid(1600, 10, 0.1, {0, 0})).metres_per_pixel, 0.1);
   const OccupancyGrid wide(3000, 100, 0.1, Eigen::Vector2d::Zero());
-  const Raster shrunk = DrawMapPicture(wide, NoLegend());
-  EXPECT_EQ(shrunk.width(), 1600);
-  EXPECT_EQ(shrunk.height(), 54);  // ceil(100 * 1600 / 3000)
-  EXPECT_EQ(SmallGrid().width * 10, DrawMapPicture(SmallGrid(), NoLegend(), kMaxPixels).width());
+  const cv::Mat shrunk = DrawMapPicture(wide, NoLegend());
+  EXPECT_EQ(shrunk.cols, 1600);
+  EXPECT_EQ(shrunk.rows, 54);  // ceil(100 * 1600 / 3000)
+  EXPECT_EQ(SmallGrid().width * 10, DrawMapPicture(SmallGrid(), NoLegend(), kMaxPixels).cols);
 }
 
 TEST(MapPictureFrame, RejectsBadInput) {
@@ -80,7 +81,7 @@ TEST(DrawMapPicture, CellsColouredByOccupancy) {
   inflated.at(7, 15) = OccupancyGrid::kOccupied;
   MapPictureContent content = NoLegend();
   content.inflated = &inflated;
-  const Raster image = DrawMapPicture(grid, content, kMaxPixels);
+  const cv::Mat image = DrawMapPicture(grid, content, kMaxPixels);
   const PixelFrame frame = MapPictureFrame(grid, kMaxPixels);
   EXPECT_EQ(PixelAt(image, frame, grid.CellCenter(5, 15)), colors::kOccupied);
   EXPECT_EQ(PixelAt(image, frame, grid.CellCenter(6, 15)), colors::kUnknown);
@@ -97,24 +98,24 @@ TEST(DrawMapPicture, TopOfTheImageIsTheLargestY) {
   OccupancyGrid grid = SmallGrid();
   for (int x = 0; x < grid.width; ++x) grid.at(x, grid.height - 1) = OccupancyGrid::kOccupied;
   grid.at(0, 0) = OccupancyGrid::kUnknown;  // bottom-left corner
-  const Raster image = DrawMapPicture(grid, NoLegend(), kMaxPixels);
-  for (int x = 0; x < image.width(); x += 37) {
-    EXPECT_EQ(image.at(x, 0), colors::kOccupied) << x;
-    EXPECT_EQ(image.at(x, 9), colors::kOccupied) << x;
-    EXPECT_EQ(image.at(x, 10), colors::kFree) << x;
+  const cv::Mat image = DrawMapPicture(grid, NoLegend(), kMaxPixels);
+  for (int x = 0; x < image.cols; x += 37) {
+    EXPECT_EQ(ColorAt(image, x, 0), colors::kOccupied) << x;
+    EXPECT_EQ(ColorAt(image, x, 9), colors::kOccupied) << x;
+    EXPECT_EQ(ColorAt(image, x, 10), colors::kFree) << x;
   }
-  EXPECT_EQ(image.at(0, image.height() - 1), colors::kUnknown);
-  EXPECT_EQ(image.at(9, image.height() - 10), colors::kUnknown);
-  EXPECT_EQ(image.at(10, image.height() - 1), colors::kFree);
-  EXPECT_EQ(image.at(image.width() - 1, image.height() - 1), colors::kFree);
+  EXPECT_EQ(ColorAt(image, 0, image.rows - 1), colors::kUnknown);
+  EXPECT_EQ(ColorAt(image, 9, image.rows - 10), colors::kUnknown);
+  EXPECT_EQ(ColorAt(image, 10, image.rows - 1), colors::kFree);
+  EXPECT_EQ(ColorAt(image, image.cols - 1, image.rows - 1), colors::kFree);
 }
 
 TEST(DrawMapPicture, DownscalingKeepsThinWalls) {
   OccupancyGrid grid(3000, 100, 0.1, Eigen::Vector2d::Zero());
   for (int y = 0; y < grid.height; ++y) grid.at(1501, y) = OccupancyGrid::kOccupied;
-  const Raster image = DrawMapPicture(grid, NoLegend());
+  const cv::Mat image = DrawMapPicture(grid, NoLegend());
   const int x = 1501 * 1600 / 3000;
-  for (int y = 0; y < image.height(); ++y) EXPECT_EQ(image.at(x, y), colors::kOccupied) << y;
+  for (int y = 0; y < image.rows; ++y) EXPECT_EQ(ColorAt(image, x, y), colors::kOccupied) << y;
 }
 
 TEST(DrawMapPicture, TurningPointsColouredByType) {
@@ -124,7 +125,7 @@ TEST(DrawMapPicture, TurningPointsColouredByType) {
                    {grid.CellCenter(20, 5), "quarter"},
                    {grid.CellCenter(30, 15), "cross"},
                    {grid.CellCenter(35, 4), "other"}};
-  const Raster image = DrawMapPicture(grid, content, kMaxPixels);
+  const cv::Mat image = DrawMapPicture(grid, content, kMaxPixels);
   const PixelFrame frame = MapPictureFrame(grid, kMaxPixels);
   EXPECT_EQ(PixelAt(image, frame, grid.CellCenter(10, 10)), colors::kT);
   EXPECT_EQ(colors::kT, (Rgb{255, 0, 255}));  // magenta
@@ -145,13 +146,13 @@ TEST(DrawMapPicture, EllipseOutlinePassesThroughItsExtremePoint) {
   const Eigen::Vector2d center = frame.ToWorld({205.5, 95.5});
   content.ellipses = {guidance::EllipseFromAxes(center, 2.0, 1.0),
                       guidance::EllipseFromAxes(frame.ToWorld({60.5, 60.5}), 0.5, 0.5)};
-  const Raster image = DrawMapPicture(grid, content, kMaxPixels);
-  EXPECT_EQ(image.at(285, 95), EllipseColor(0));  // +2 m in x: 80 pixels right
-  EXPECT_EQ(image.at(125, 95), EllipseColor(0));
-  EXPECT_EQ(image.at(205, 55), EllipseColor(0));  // +1 m in y: 40 pixels up
-  EXPECT_EQ(image.at(205, 135), EllipseColor(0));
-  EXPECT_EQ(image.at(205, 95), colors::kFree);   // outline only
-  EXPECT_EQ(image.at(80, 60), EllipseColor(1));  // the second one, in the next colour
+  const cv::Mat image = DrawMapPicture(grid, content, kMaxPixels);
+  EXPECT_EQ(ColorAt(image, 285, 95), EllipseColor(0));  // +2 m in x: 80 pixels right
+  EXPECT_EQ(ColorAt(image, 125, 95), EllipseColor(0));
+  EXPECT_EQ(ColorAt(image, 205, 55), EllipseColor(0));  // +1 m in y: 40 pixels up
+  EXPECT_EQ(ColorAt(image, 205, 135), EllipseColor(0));
+  EXPECT_EQ(ColorAt(image, 205, 95), colors::kFree);   // outline only
+  EXPECT_EQ(ColorAt(image, 80, 60), EllipseColor(1));  // the second one, in the next colour
   EXPECT_NE(EllipseColor(0), EllipseColor(1));
   EXPECT_EQ(EllipseColor(8), EllipseColor(0));
 }
@@ -167,7 +168,7 @@ TEST(DrawMapPicture, GraphRouteMarkersAndPaths) {
   content.uav_path = {{-2.5, 5.0}, {6.0, 5.0}};
   content.start = Eigen::Vector2d(-2.0, 4.0);
   content.goal = Eigen::Vector2d(6.0, 3.0);
-  const Raster image = DrawMapPicture(grid, content, kMaxPixels);
+  const cv::Mat image = DrawMapPicture(grid, content, kMaxPixels);
   EXPECT_EQ(PixelAt(image, frame, {-2.0, 3.0}), colors::kNode);
   EXPECT_EQ(PixelAt(image, frame, {0.0, 3.0}), colors::kEdge);
   EXPECT_EQ(PixelAt(image, frame, {2.0, 4.5}), colors::kEdge);
@@ -179,8 +180,8 @@ TEST(DrawMapPicture, GraphRouteMarkersAndPaths) {
   EXPECT_EQ(PixelAt(image, frame, {6.0, 3.0}), colors::kGoal);
   // The flag flies from a pole above the goal, at pixel (360, 160).
   EXPECT_EQ(frame.PixelOf({6.0, 3.0}), Eigen::Vector2i(360, 160));
-  EXPECT_EQ(image.at(363, 152), colors::kGoal);
-  EXPECT_EQ(image.at(360, 151), colors::kOutline);
+  EXPECT_EQ(ColorAt(image, 363, 152), colors::kGoal);
+  EXPECT_EQ(ColorAt(image, 360, 151), colors::kOutline);
 }
 
 TEST(DrawMapPicture, LegendListsTheFourTypesInTheEmptiestCorner) {
@@ -190,19 +191,25 @@ TEST(DrawMapPicture, LegendListsTheFourTypesInTheEmptiestCorner) {
     for (int x = 20; x < grid.width; ++x) grid.at(x, y) = OccupancyGrid::kOccupied;
   }
   MapPictureContent content;  // no turns: the colours can only come from the legend
-  const Raster image = DrawMapPicture(grid, content, kMaxPixels);
+  const cv::Mat image = DrawMapPicture(grid, content, kMaxPixels);
   for (const Rgb c : {colors::kQuarter, colors::kT, colors::kCross, colors::kOther}) {
     EXPECT_GT(CountColor(image, c), 10) << c;
   }
   EXPECT_EQ(CountColor(image, colors::kRoute), 0);  // only what is drawn is listed
   // The legend's dots are all in the top-left quarter.
   int left = 0;
-  for (int y = 0; y < image.height() / 2; ++y) {
-    for (int x = 0; x < image.width() / 2; ++x) left += image.at(x, y) == colors::kT;
+  for (int y = 0; y < image.rows / 2; ++y) {
+    for (int x = 0; x < image.cols / 2; ++x) left += ColorAt(image, x, y) == colors::kT;
   }
   EXPECT_EQ(left, CountColor(image, colors::kT));
-  // The walls stay whole; the legend frame and text are the outline colour.
-  EXPECT_EQ(CountColor(image, colors::kOccupied), 20 * 10 * 100);
+  // The walls (the top right quarter) stay whole; the legend frame and text
+  // are the outline colour.
+  int wall = 0;
+  for (int y = 0; y < image.rows / 2; ++y) {
+    for (int x = image.cols / 2; x < image.cols; ++x)
+      wall += ColorAt(image, x, y) == colors::kOccupied;
+  }
+  EXPECT_EQ(wall, 20 * 10 * 100);
   EXPECT_GT(CountColor(image, colors::kOutline), 100);
 
   content.legend = false;
@@ -225,13 +232,13 @@ TEST(DrawMapPicture, LegendKeepsClearOfTheStartTheExitAndThePaths) {
   content.start = Eigen::Vector2d(6.4, 6.6);
   content.goal = Eigen::Vector2d(-2.6, 6.6);
   content.human_path = {{6.8, 2.2}, {2.5, 2.2}};
-  const Raster image = DrawMapPicture(grid, content, kMaxPixels);
+  const cv::Mat image = DrawMapPicture(grid, content, kMaxPixels);
   const PixelFrame frame = MapPictureFrame(grid, kMaxPixels);
   EXPECT_EQ(PixelAt(image, frame, *content.start), colors::kStart);
   EXPECT_EQ(PixelAt(image, frame, {4.0, 2.2}), colors::kHumanPath);
   int bottom_left = 0;
-  for (int y = image.height() / 2; y < image.height(); ++y) {
-    for (int x = 0; x < image.width() / 2; ++x) bottom_left += image.at(x, y) == colors::kT;
+  for (int y = image.rows / 2; y < image.rows; ++y) {
+    for (int x = 0; x < image.cols / 2; ++x) bottom_left += ColorAt(image, x, y) == colors::kT;
   }
   EXPECT_GT(bottom_left, 10);
   EXPECT_EQ(bottom_left, CountColor(image, colors::kT));
