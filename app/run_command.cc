@@ -118,7 +118,7 @@ void AddRunCommand(CLI::App& app) {
                                ->check(CLI::IsMember({"context", "no-context", "hand-off"}));
   AddSolverOption(run, &options->solver,
                   "NMPC backend, ipopt or structured (default: the scene's guidance.solver)");
-  run->add_option("--video", options->video, "Also write a top-down video (MP4, needs ffmpeg)");
+  run->add_option("--video", options->video, "Also write a top-down video (H.264 in MP4)");
   run->add_option("--video-speed", options->video_options.speed,
                   "Simulated seconds per second of video")
       ->capture_default_str();

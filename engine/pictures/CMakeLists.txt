@@ -1,11 +1,12 @@
 # Top-down pictures of maps and trials (drawn on OpenCV canvases), their PNG
-# bytes, and the trial video.
+# bytes, and the trial video (the only target with OpenCV's videoio).
 evacsim_library(evacsim_pictures engine/pictures
   canvas.cc
   map_picture.cc
   offline_map_picture.cc
   png.cc
-  trial_picture.cc)
+  trial_picture.cc
+  video.cc)
 target_link_libraries(evacsim_pictures
   PUBLIC evacsim_sim evacsim_guidance_mapping opencv_core
-  PRIVATE evacsim_common opencv_imgproc opencv_imgcodecs)
+  PRIVATE evacsim_common opencv_imgproc opencv_imgcodecs opencv_videoio)

@@ -1,22 +1,15 @@
 #include "engine/pictures/trial_picture.h"
 
-#include <fcntl.h>
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include <cerrno>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 #include <string>
-#include <system_error>
-#include <vector>
 
 #include "engine/pictures/offline_map_picture.h"
+#include "engine/pictures/video.h"
 
 namespace evacsim::engine {
 
@@ -42,6 +35,22 @@ MapPictureContent Background(const TrialSetup& setup, guidance::OccupancyGrid* i
   c.start = setup.config.human_start.position;
   c.goal = setup.config.exit;
   return c;
+}
+
+// The font scale of the clock in the video's top-left corner.
+constexpr double kClockScale = 0.6;
+
+void DrawPerson(cv::Mat& image, const PixelFrame& frame, const Pose2& pose,
+                const ConeHumanParams& params) {
+  const Eigen::Vector2d at = frame.ToPixel(pose.position);
+  // The cone of view, drawn 2 m long (its full range would cover the map).
+  const double half = 0.5 * DegToRad(params.fov_deg);
+  for (double side : {-1.0, 1.0}) {
+    const double a = pose.yaw + side * half;
+    const Eigen::Vector2d tip = pose.position + 2.0 * Eigen::Vector2d(std::cos(a), std::sin(a));
+    DrawLine(image, at, frame.ToPixel(tip), map_colors::kHumanPath);
+  }
+  FillCircle(image, at, std::max(3.0, 0.3 / frame.metres_per_pixel), map_colors::kHumanPath);
 }
 
 bool HasUav(const TrialResult& result) {
@@ -75,101 +84,6 @@ void VideoOptions::Validate() const {
   }
 }
 
-namespace {
-
-// An ffmpeg process reading raw RGB frames on its standard input. Started
-// without a shell, so that no file name needs quoting.
-class FfmpegPipe {
- public:
-  FfmpegPipe(int width, int height, double fps, const fs::path& out) {
-    int fds[2];
-    if (pipe(fds) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
-    const std::string size = std::to_string(width) + "x" + std::to_string(height);
-    const std::string rate = std::to_string(fps);
-    const std::string path = out.string();
-    std::vector<const char*> argv = {
-        "ffmpeg",     "-nostdin",   "-loglevel", "error",     "-y",         "-f",
-        "rawvideo",   "-pix_fmt",   "bgr24",     "-s",        size.c_str(), "-r",
-        rate.c_str(), "-i",         "pipe:0",    "-c:v",      "libx264",    "-preset",
-        "veryfast",   "-pix_fmt",   "yuv420p",   "-movflags", "+faststart", "-f",
-        "mp4",        path.c_str(), nullptr};
-    pid_ = fork();
-    if (pid_ < 0) {
-      close(fds[0]);
-      close(fds[1]);
-      throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
-    }
-    if (pid_ == 0) {
-      dup2(fds[0], STDIN_FILENO);
-      close(fds[0]);
-      close(fds[1]);
-      execvp("ffmpeg", const_cast<char* const*>(argv.data()));
-      _exit(127);  // not found
-    }
-    close(fds[0]);
-    fd_ = fds[1];
-  }
-  ~FfmpegPipe() {
-    if (fd_ >= 0 || pid_ > 0) Finish();
-  }
-
-  // False once ffmpeg has stopped reading (it failed). `frame` is continuous.
-  bool Write(const cv::Mat& frame) {
-    const size_t size = frame.total() * frame.elemSize();
-    size_t done = 0;
-    while (done < size) {
-      const ssize_t n = write(fd_, frame.data + done, size - done);
-      if (n < 0 && errno == EINTR) continue;
-      if (n <= 0) return false;
-      done += size_t(n);
-    }
-    return true;
-  }
-  // Closes the pipe and waits: ffmpeg's exit status (127: not installed).
-  int Finish() {
-    if (fd_ >= 0) close(fd_);
-    fd_ = -1;
-    int status = 0;
-    while (pid_ > 0 && waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
-    }
-    pid_ = -1;
-    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  }
-
- private:
-  pid_t pid_ = -1;
-  int fd_ = -1;
-};
-
-// Ignores SIGPIPE while alive: a failing ffmpeg must give an error, not kill
-// the run.
-class IgnoreSigpipe {
- public:
-  IgnoreSigpipe() { old_ = signal(SIGPIPE, SIG_IGN); }
-  ~IgnoreSigpipe() { signal(SIGPIPE, old_); }
-
- private:
-  void (*old_)(int);
-};
-
-// The font scale of the clock in the video's top-left corner.
-constexpr double kClockScale = 0.6;
-
-void DrawPerson(cv::Mat& image, const PixelFrame& frame, const Pose2& pose,
-                const ConeHumanParams& params) {
-  const Eigen::Vector2d at = frame.ToPixel(pose.position);
-  // The cone of view, drawn 2 m long (its full range would cover the map).
-  const double half = 0.5 * DegToRad(params.fov_deg);
-  for (double side : {-1.0, 1.0}) {
-    const double a = pose.yaw + side * half;
-    const Eigen::Vector2d tip = pose.position + 2.0 * Eigen::Vector2d(std::cos(a), std::sin(a));
-    DrawLine(image, at, frame.ToPixel(tip), map_colors::kHumanPath);
-  }
-  FillCircle(image, at, std::max(3.0, 0.3 / frame.metres_per_pixel), map_colors::kHumanPath);
-}
-
-}  // namespace
-
 void WriteTrialVideo(const TrialSetup& setup, const TrialResult& result, const fs::path& file,
                      const VideoOptions& options) {
   options.Validate();
@@ -184,14 +98,11 @@ void WriteTrialVideo(const TrialSetup& setup, const TrialResult& result, const f
   cv::copyMakeBorder(background, trails, 0, background.rows % 2, 0, background.cols % 2,
                      cv::BORDER_CONSTANT, ToScalar(map_colors::kFree));
 
-  const fs::path tmp = file.parent_path() / ("." + file.filename().string() + ".partial.mp4");
-  IgnoreSigpipe ignore_sigpipe;
-  FfmpegPipe ffmpeg(trails.cols, trails.rows, options.speed / setup.config.dt_s, tmp);
+  Mp4Writer video(file, trails.size(), options.speed / setup.config.dt_s);
   const bool uav = HasUav(result);
   const double uav_radius = std::max(3.0, 0.25 / frame.metres_per_pixel);
   Pose2 human = setup.config.human_start;
   Eigen::Vector2d drone = setup.config.uav_start.head<2>();
-  bool ok = true;
   cv::Mat image;
   for (const TrialStep& s : result.steps) {
     DrawLine(trails, frame.ToPixel(human.position), frame.ToPixel(s.human.position),
@@ -214,23 +125,9 @@ void WriteTrialVideo(const TrialSetup& setup, const TrialResult& result, const f
     cv::rectangle(image, cv::Rect(4, 4, text.width + 8, text.height + 8),
                   ToScalar(map_colors::kFree), cv::FILLED);
     DrawText(image, {8, 8}, label, map_colors::kOutline, kClockScale);
-    if (!(ok = ffmpeg.Write(image))) break;
+    video.Write(image);
   }
-  const int status = ffmpeg.Finish();
-  std::error_code ec;
-  if (!ok || status != 0) {
-    fs::remove(tmp, ec);
-    throw std::runtime_error(file.string() + ": " +
-                             (status == 127
-                                  ? std::string("cannot run ffmpeg (is it installed?)")
-                                  : "ffmpeg failed (exit status " + std::to_string(status) + ")"));
-  }
-  fs::rename(tmp, file, ec);
-  if (ec) {
-    const std::string why = ec.message();
-    fs::remove(tmp, ec);
-    throw std::runtime_error(file.string() + ": cannot write (" + why + ")");
-  }
+  video.Finish();
 }
 
 }  // namespace evacsim::engine

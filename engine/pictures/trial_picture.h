@@ -23,10 +23,10 @@ struct VideoOptions {
 
 // A top-down video of the run, one frame per trial step: the paths so far,
 // the person with its cone of view, the UAV, a green sight line while the
-// person sees the UAV, and the time. Frames go to ffmpeg (H.264, MP4) through
-// a pipe; the video is written next to `file` and renamed into place, so a
-// failure leaves no partial file. Throws std::runtime_error naming the file
-// when ffmpeg is missing or fails.
+// person sees the UAV, and the time, in H.264 in MP4 (video.h: written beside
+// `file` and renamed into place, so a failure leaves no partial file). Throws
+// std::runtime_error naming the file when it cannot be written, e.g. when this
+// OpenCV build cannot encode H.264.
 void WriteTrialVideo(const TrialSetup& setup, const TrialResult& result,
                      const std::filesystem::path& file, const VideoOptions& options = {});
 

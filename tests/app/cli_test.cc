@@ -273,16 +273,17 @@ TEST(Cli, VideoThatCannotBeWrittenFailsAndLeavesNothing) {
                              Quote(out.string()) + " --video " + Quote((dir / "x.mp4").string()));
   ExpectOneLineError(bad);
   EXPECT_THAT(bad.err, HasSubstr("video speed"));
-  // Without ffmpeg on the PATH the run fails at the video, after the
-  // progress line, and writes none of its files.
-  const Output no_ffmpeg =
-      RunCommand("PATH=/nonexistent " + Quote(EVACSIM_BINARY) + " run " + Quote(scene) + " --out " +
-                 Quote(out.string()) + " --video " + Quote((dir / "y.mp4").string()));
+  // Without OpenCV's FFmpeg backend (disabled here as a build without it
+  // would lack it) the run fails at the video, after the progress line, and
+  // writes none of its files.
+  const Output no_ffmpeg = RunCommand("OPENCV_VIDEOIO_PRIORITY_FFMPEG=0 " + Quote(EVACSIM_BINARY) +
+                                      " run " + Quote(scene) + " --out " + Quote(out.string()) +
+                                      " --video " + Quote((dir / "y.mp4").string()));
   EXPECT_NE(no_ffmpeg.exit_code, 0);
   const std::vector<std::string> lines = Lines(no_ffmpeg.err);
   ASSERT_FALSE(lines.empty());
   EXPECT_THAT(lines.back(), StartsWith("evacsim: "));
-  EXPECT_THAT(lines.back(), HasSubstr("y.mp4: cannot run ffmpeg"));
+  EXPECT_THAT(lines.back(), HasSubstr("y.mp4: cannot write H.264 MP4 video"));
   EXPECT_FALSE(fs::exists(out / "summary.json"));
   std::vector<std::string> names;
   for (const auto& e : fs::directory_iterator(dir.path())) names.push_back(e.path().filename());
