@@ -23,7 +23,6 @@ find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
-find_package(ZLIB REQUIRED)  # PNG output (until OpenCV replaces it)
 
 # Our own code is warning-free; third-party headers are included as SYSTEM.
 set(EVACSIM_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)

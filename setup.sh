@@ -14,11 +14,12 @@ packages=(
   libeigen3-dev coinor-libipopt-dev
   libblas-dev liblapack-dev  # ipopt.pc links -llapack -lblas; the -dev package does not pull them
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
-  zlib1g-dev                 # PNG output
-  libopencv-dev              # images and video
-  ffmpeg                     # evacsim run --video
+  libopencv-dev              # images and video (H.264 through its FFmpeg backend, in-process)
   libgtest-dev libgmock-dev  # configure reads tests/ in both modes
 )
+if [[ "$mode" == test ]]; then
+  packages+=(ffmpeg)  # ffprobe: the CLI test counts the video's frames
+fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
