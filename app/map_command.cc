@@ -11,8 +11,8 @@
 #include "engine/common/atomic_file.h"
 #include "engine/maps/map_server.h"
 #include "engine/maps/offline_map_json.h"
+#include "engine/pictures/canvas.h"
 #include "engine/pictures/offline_map_picture.h"
-#include "engine/pictures/png.h"
 #include "guidance/mapping/offline_map.h"
 
 namespace evacsim::app {

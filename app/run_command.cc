@@ -10,7 +10,7 @@
 #include "app/commands.h"
 #include "app/solver_option.h"
 #include "engine/common/atomic_file.h"
-#include "engine/pictures/png.h"
+#include "engine/pictures/canvas.h"
 #include "engine/pictures/trial_picture.h"
 #include "engine/scene/scene.h"
 #include "engine/scene/trial_builder.h"

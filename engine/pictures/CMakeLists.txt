@@ -4,7 +4,6 @@ evacsim_library(evacsim_pictures engine/pictures
   canvas.cc
   map_picture.cc
   offline_map_picture.cc
-  png.cc
   trial_picture.cc
   video.cc)
 target_link_libraries(evacsim_pictures

@@ -1,5 +1,6 @@
 // The canvas of the top-down pictures (map.png, trajectory.png and the video's
-// frames): a cv::Mat of 8-bit BGR pixels, OpenCV's order, drawn with OpenCV.
+// frames): a cv::Mat of 8-bit BGR pixels, OpenCV's order, drawn with OpenCV,
+// and its PNG bytes.
 //
 // The helpers here take points in continuous pixel coordinates: pixel (i, j)
 // covers [i, i+1) x [j, j+1) and its centre is (i + 0.5, j + 0.5); row 0 is
@@ -94,5 +95,10 @@ void DrawText(cv::Mat& image, cv::Point top_left, const std::string& text, Rgb c
 // The box DrawText covers: from the top of the tallest letter to the bottom
 // of the descenders.
 cv::Size TextSize(const std::string& text, double scale);
+
+// The PNG file of a canvas (8-bit RGB), by cv::imencode, for the caller to
+// write with WriteFileAtomically once everything of a run is drawn. Throws
+// std::runtime_error if OpenCV cannot encode it.
+std::string EncodePng(const cv::Mat& image);
 
 }  // namespace evacsim::engine

@@ -1,5 +1,4 @@
 target_sources(engine_tests PRIVATE
   canvas_test.cc
   map_picture_test.cc
-  png_test.cc
   video_test.cc)
