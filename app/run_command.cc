@@ -10,7 +10,7 @@
 #include "app/commands.h"
 #include "app/solver_option.h"
 #include "engine/common/atomic_file.h"
-#include "engine/pictures/png_writer.h"
+#include "engine/pictures/canvas.h"
 #include "engine/pictures/trial_picture.h"
 #include "engine/scene/scene.h"
 #include "engine/scene/trial_builder.h"
@@ -118,7 +118,7 @@ void AddRunCommand(CLI::App& app) {
                                ->check(CLI::IsMember({"context", "no-context", "hand-off"}));
   AddSolverOption(run, &options->solver,
                   "NMPC backend, ipopt or structured (default: the scene's guidance.solver)");
-  run->add_option("--video", options->video, "Also write a top-down video (MP4, needs ffmpeg)");
+  run->add_option("--video", options->video, "Also write a top-down video (H.264 in MP4)");
   run->add_option("--video-speed", options->video_options.speed,
                   "Simulated seconds per second of video")
       ->capture_default_str();
