@@ -1,7 +1,8 @@
 // Tests of `evacsim map`: the real binary on the real depot map and on small
 // hand-made map_server maps, for the output files and for every bad input of
 // issue 3 (one-line error naming the file and the problem, non-zero exit, no
-// partial output).
+// partial output). Depot is in ../shared/data: its tests are the *SharedData
+// suites, skipped where it is absent.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <stdlib.h>
@@ -24,6 +25,7 @@
 #include <vector>
 
 #include "tests/app/run_evacsim.h"
+#include "tests/shared_data.h"
 
 namespace {
 
@@ -57,9 +59,15 @@ std::string Number(double v) {
 }
 
 const fs::path& DepotYaml() {
-  static const fs::path path = fs::path(EVACSIM_SHARED_DIR) / "data/maps/depot.yaml";
+  static const fs::path path = evacsim::testing::SharedData("maps/depot.yaml");
   return path;
 }
+
+// The runs on depot skip, naming the file, without ../shared.
+class MapCliSharedData : public ::testing::Test {
+ protected:
+  void SetUp() override { EVACSIM_REQUIRE_SHARED_DATA(DepotYaml()); }
+};
 
 // ---------------------------------------------------------------- depot pixels
 
@@ -230,7 +238,7 @@ std::uint32_t BigEndian32(const std::string& data, size_t at) {
 
 // ---------------------------------------------------------------- depot runs
 
-TEST(MapCli, DepotWritesTheFourFilesInTheIssueFormats) {
+TEST_F(MapCliSharedData, DepotWritesTheFourFilesInTheIssueFormats) {
   const TempDir tmp;
   const fs::path dir = tmp / "depot";
   const Output o = Evacsim("map " + Quote(DepotYaml()) + " --out " + Quote(dir));
@@ -363,7 +371,7 @@ TEST(MapCli, DepotWritesTheFourFilesInTheIssueFormats) {
   EXPECT_EQ(total, int(turns["turns"].size()));
 }
 
-TEST(MapCli, DepotRouteEndsAtTheGoal) {
+TEST_F(MapCliSharedData, DepotRouteEndsAtTheGoal) {
   const auto [start, goal] = FarApartFreeDepotPoints();
   ASSERT_GT(std::hypot(goal.x - start.x, goal.y - start.y), 10.0);
   const TempDir tmp;
@@ -481,6 +489,12 @@ class MapCliBadInput : public ::testing::Test {
   TempDir tmp_;
 };
 
+// The bad points on depot, whose walls the tests look for in its image.
+class MapCliBadInputSharedData : public MapCliBadInput {
+ protected:
+  void SetUp() override { EVACSIM_REQUIRE_SHARED_DATA(DepotYaml()); }
+};
+
 TEST_F(MapCliBadInput, MissingYaml) {
   const std::string yaml = (tmp_ / "nowhere.yaml").string();
   ExpectFailsCleanly(Quote(yaml), Out(), {yaml + ": cannot read", "No such file"});
@@ -538,13 +552,13 @@ TEST_F(MapCliBadInput, NoFreeCellAfterInflation) {
   ExpectFailsCleanly(Quote(yaml), Out(), {yaml + ": ", "no free cell"});
 }
 
-TEST_F(MapCliBadInput, StartOutsideTheMap) {
+TEST_F(MapCliBadInputSharedData, StartOutsideTheMap) {
   ExpectFailsCleanly(Quote(DepotYaml()) + " --start -1 2 --goal 5 5", Out(),
                      {DepotYaml().string() + ": ", "start (-1, 2) is outside the map"},
                      /*dir_exists=*/true);
 }
 
-TEST_F(MapCliBadInput, StartInsideAnObstacle) {
+TEST_F(MapCliBadInputSharedData, StartInsideAnObstacle) {
   const Point wall = OccupiedDepotPoint();
   const auto free_points = FarApartFreeDepotPoints();
   const Point goal = free_points.second;

@@ -9,6 +9,7 @@
 
 #include "engine/scene/trial_builder.h"
 #include "engine/world/ellipse_world.h"
+#include "tests/shared_data.h"
 #include "tests/temp_dir.h"
 
 namespace evacsim::engine {
@@ -360,10 +361,12 @@ TEST(Scene, EmptyFileIsAnError) {
 namespace evacsim::engine {
 namespace {
 
-// A scene on the real depot map (../shared), relative to the scene file.
+const std::filesystem::path kDepotYaml = evacsim::testing::SharedData("maps/depot.yaml");
+
+// A scene on the real depot map (../shared/data), by its absolute path.
 std::string DepotScene(const std::string& goal, const std::string& method = "context") {
-  return "world: {map: " + std::string(EVACSIM_SHARED_DIR) +
-         "/data/maps/depot.yaml}\n"
+  return "world: {map: " + kDepotYaml.string() +
+         "}\n"
          "goal: " +
          goal +
          "\n"
@@ -372,7 +375,8 @@ std::string DepotScene(const std::string& goal, const std::string& method = "con
          method + "}\n";
 }
 
-TEST(SceneMapWorld, DepotSceneRoutesOverTheOfflineMapWithContext) {
+TEST(SceneMapWorldSharedData, DepotSceneRoutesOverTheOfflineMapWithContext) {
+  EVACSIM_REQUIRE_SHARED_DATA(kDepotYaml);
   const Scene scene = ParseScene(DepotScene("[14.0, 3.0]"), "depot_scene.yaml");
   EXPECT_EQ(scene.world.kind, WorldKind::kMap);
   const TrialSetup setup = MakeTrialSetup(scene);
@@ -401,8 +405,13 @@ TEST(SceneMapWorld, BadMapScenesNameTheFileAndTheProblem) {
     EXPECT_THAT(e.what(), ::testing::StartsWith("s.yaml:1: world.map: "));
     EXPECT_THAT(e.what(), ::testing::HasSubstr("no/such.yaml"));
   }
+  // The committed simple map, with the goal 5 m west of it.
   try {
-    ParseScene(DepotScene("[-5.0, 3.0]"), "s.yaml");
+    ParseScene("world: {map: " + std::string(EVACSIM_SOURCE_DIR) +
+                   "/scenes/maps/simple.yaml}\n"
+                   "goal: [-5.0, 13.0]\n"
+                   "start: {human: [1.5, 13.0, 0.0], uav: [3.0, 13.0, 0.0]}\n",
+               "s.yaml");
     FAIL() << "a goal outside the map was accepted";
   } catch (const SceneError& e) {
     EXPECT_THAT(e.what(), ::testing::HasSubstr("outside the map"));

@@ -2,10 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <random>
 
 #include "engine/maps/map_server.h"
 #include "guidance/mapping/offline_map.h"
+#include "tests/shared_data.h"
 
 namespace evacsim::engine {
 namespace {
@@ -66,9 +68,11 @@ TEST(GridWorld, UavCollidesOnTheInflatedMapAndOutside) {
   EXPECT_THROW(GridWorld(g, std::vector<bool>(3, false)), std::invalid_argument);
 }
 
-TEST(GridWorld, DepotSightIsBlockedByItsShelves) {
-  const OccupancyGrid g =
-      LoadMapServerMap(std::string(EVACSIM_SHARED_DIR) + "/data/maps/depot.yaml");
+// On the real depot map, from ../shared/data (skipped without it).
+TEST(GridWorldSharedData, DepotSightIsBlockedByItsShelves) {
+  const std::filesystem::path depot = evacsim::testing::SharedData("maps/depot.yaml");
+  EVACSIM_REQUIRE_SHARED_DATA(depot);
+  const OccupancyGrid g = LoadMapServerMap(depot);
   GridWorld world(g, std::vector<bool>(g.cells.size(), false));
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> ux(0.05, 30.15), uy(0.05, 15.3);
