@@ -10,7 +10,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
 #include <functional>
 #include <limits>
 #include <optional>
@@ -27,12 +26,14 @@
 #include "engine/scene/scene.h"
 #include "engine/scene/trial_builder.h"
 #include "engine/sim/evaluation.h"
+#include "tests/figures.h"
 
 namespace evacsim::engine {
 namespace {
 
 using ::testing::EndsWith;
 using ::testing::HasSubstr;
+using testing::RecordFigure;
 using ::testing::StartsWith;
 
 // A 12 x 6 m ellipse with the exit 3 m east of its centre: the far (west)
@@ -244,8 +245,8 @@ TEST(SampleStart, SimpleMapStartsAreValidAndAverageThePapersDistance) {
     sum += (p.human.position - scene.goal).norm();
   }
   const double mean = sum / sampling.count;
-  std::printf("[ figures  ] simple: mean start distance %.2f m over %d starts\n", mean,
-              sampling.count);
+  RecordFigure("starts", sampling.count);
+  RecordFigure("mean_start_distance_m", mean);
   EXPECT_GT(mean, 45.0);
   EXPECT_LT(mean, 46.0);
 }

@@ -8,19 +8,21 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
 #include <limits>
+#include <sstream>
 #include <string>
 
 #include "engine/maps/map_server.h"
 #include "guidance/mapping/occupancy_grid.h"
 #include "guidance/mapping/offline_map.h"
+#include "tests/figures.h"
 
 namespace evacsim::engine {
 namespace {
 
 using Eigen::Vector2d;
 using guidance::OccupancyGrid;
+using testing::RecordFigure;
 
 constexpr double kRes = 0.1;
 
@@ -49,7 +51,9 @@ TEST(GridGeodesic, StraightLinesInTheOpenAreTheEuclideanDistance) {
     const Vector2d to = from + 15.0 * Vector2d(std::cos(a), std::sin(a));
     const double d = GridGeodesic(grid, from, to);
     SCOPED_TRACE(std::to_string(deg) + " degrees");
-    std::printf("[ figures  ] open grid, 15 m at %.1f degrees: %.4f m\n", deg, d);
+    std::ostringstream key;
+    key << "at_" << deg << "_deg_m";
+    RecordFigure(key.str(), d);
     // Never shorter than the straight line, and within a cell of it (the
     // 8-connected steps alone would be 8 % long at 22.5 degrees: 16.2 m).
     EXPECT_GE(d, 15.0 - 1e-9);
@@ -82,7 +86,8 @@ TEST(GridGeodesic, GoesThroughTheGapOfAWallAndIsNeverShorterThanThePolyline) {
   const double polyline =
       (Vector2d(5.0, 5.0) - from).norm() + 0.2 + (to - Vector2d(5.2, 5.0)).norm();
   const double d = GridGeodesic(grid, from, to);
-  std::printf("[ figures  ] wall with a gap: %.4f m against the polyline's %.4f m\n", d, polyline);
+  RecordFigure("geodesic_m", d);
+  RecordFigure("polyline_m", polyline);
   EXPECT_GE(d, polyline - 1e-6);
   EXPECT_LE(d, polyline + 2 * kRes);
   EXPECT_GT(d, (to - from).norm() + 2.0);  // it did not go through the wall
@@ -106,7 +111,8 @@ TEST(GridGeodesic, TurnsTheInnerCornerOfAnLCorridor) {
   const Vector2d from(1.0, 9.0), to(9.0, 1.0), corner(2.0, 2.0);
   const double polyline = (corner - from).norm() + (to - corner).norm();  // 14.14 m
   const double d = GridGeodesic(grid, from, to);
-  std::printf("[ figures  ] L corridor: %.4f m against the polyline's %.4f m\n", d, polyline);
+  RecordFigure("geodesic_m", d);
+  RecordFigure("polyline_m", polyline);
   EXPECT_GE(d, polyline - 1e-6);
   EXPECT_LE(d, polyline + 2 * kRes);
   EXPECT_NEAR(GridGeodesic(grid, to, from), d, 2 * kRes);
@@ -162,8 +168,9 @@ TEST(GridGeodesic, SimpleMapLiesBetweenTheStraightLineAndTheOfflineRoute) {
   const guidance::OfflineMap map(grid, guidance::OfflineMapParams{});
   const guidance::RouteQuery route = map.Query(start, exit);
   ASSERT_EQ(route.status, guidance::RouteStatus::kOk) << route.message;
-  std::printf("[ figures  ] simple: straight %.2f m, geodesic %.2f m, offline route %.2f m\n",
-              straight, d, route.length_m);
+  RecordFigure("straight_m", straight);
+  RecordFigure("geodesic_m", d);
+  RecordFigure("offline_route_m", route.length_m);
   EXPECT_GT(d, straight + 1.0);  // the corridors make it longer
   // The route keeps 0.25 m from the walls and goes through ellipse overlaps:
   // never shorter than the taut path over the raw free cells.

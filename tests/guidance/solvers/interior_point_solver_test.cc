@@ -215,7 +215,7 @@ TEST(InteriorPointSolverTest, AgreesWithIpoptOnRandomProblems) {
     // depends on its path. Such a case passes only if both points are KKT
     // points and ours, started from Ipopt's primal-dual solution, returns
     // Ipopt's plan: the two methods then solve the same local problem.
-    std::printf("[ disagree ] %s\n", Describe(c, a, b).c_str());
+    RecordProperty("other_minimum_" + std::to_string(i), Describe(c, a, b));
     ASSERT_FALSE(c.start.has_duals) << "a warm case must agree: " << Describe(c, a, b);
     ASSERT_TRUE(ipopt_ok && ours_ok) << "one backend failed: " << Describe(c, a, b);
     ours->Solve(problem, a.iterate, &again);
@@ -224,10 +224,11 @@ TEST(InteriorPointSolverTest, AgreesWithIpoptOnRandomProblems) {
                                  << " against " << a.objective;
     ++other_minimum;
   }
-  std::printf(
-      "[ figures  ] %d warm and %d cold: %d agree, %d both failed, %d cold at another "
-      "local minimum\n",
-      warm, cold, agreed, both_failed, other_minimum);
+  RecordProperty("warm", warm);
+  RecordProperty("cold", cold);
+  RecordProperty("agree", agreed);
+  RecordProperty("both_failed", both_failed);
+  RecordProperty("cold_at_another_local_minimum", other_minimum);
   EXPECT_GE(warm + cold, 200);
   EXPECT_LE(other_minimum, (cold + 9) / 10) << "more than a tenth of cold starts disagree";
 }
