@@ -1,16 +1,17 @@
-// The offline map on every map (depot, a 54 m maze and hand-built grids):
-// the invariants of the free-space cover, the route graph, route queries
-// against a grid geodesic, bad queries and input, turning points and
-// determinism.
+// The offline map on every map (a 54 m maze, hand-built grids, the committed
+// scene maps, and depot from ../shared/data): the invariants of the
+// free-space cover, the route graph, route queries against a grid geodesic,
+// bad queries and input, turning points and determinism. The depot checks
+// are the *SharedData suites, skipped where ../shared is absent.
 #include "guidance/mapping/offline_map.h"
 
 #include <gtest/gtest.h>
 
 #include <Eigen/LU>
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
 #include <filesystem>
 #include <functional>
 #include <iterator>
@@ -29,19 +30,21 @@
 #include "engine/maps/map_generators.h"
 #include "engine/maps/map_server.h"
 #include "guidance/mapping/ellipse_overlap.h"
+#include "tests/figures.h"
 #include "tests/guidance/test_maps.h"
+#include "tests/shared_data.h"
 
 namespace evacsim::guidance {
 namespace {
 
+using evacsim::testing::RecordFigure;
 using test_support::Crossing;
 using test_support::Fill;
 using test_support::LCorridor;
 using test_support::Solid;
 using test_support::TJunction;
 
-const std::filesystem::path kDepotYaml =
-    std::filesystem::path(EVACSIM_SHARED_DIR) / "data/maps/depot.yaml";
+const std::filesystem::path kDepotYaml = evacsim::testing::SharedData("maps/depot.yaml");
 constexpr std::uint64_t kMazeSeed = 1;
 
 // ---------------------------------------------------------------- grids
@@ -133,7 +136,7 @@ struct TestMap {
   int free_components = 0;
 };
 
-OccupancyGrid Depot() {
+OccupancyGrid DepotGrid() {
   return engine::LoadMapServerMap(kDepotYaml);
 }
 OccupancyGrid Maze() {
@@ -144,11 +147,14 @@ struct MapSpec {
   const char* name;
   OccupancyGrid (*make)();
 };
+// The project's own maps: the maze and the small ones.
 const MapSpec kMaps[] = {
-    {"depot", Depot},          {"maze", Maze},          {"L corridor", LCorridor},
-    {"T junction", TJunction}, {"crossing", Crossing},  {"room with doors", RoomWithDoors},
-    {"forest", Forest},        {"two rooms", TwoRooms}, {"open field", OpenField},
+    {"maze", Maze},          {"L corridor", LCorridor},          {"T junction", TJunction},
+    {"crossing", Crossing},  {"room with doors", RoomWithDoors}, {"forest", Forest},
+    {"two rooms", TwoRooms}, {"open field", OpenField},
 };
+// The real depot map, from ../shared/data: only the *SharedData tests use it.
+const MapSpec kDepot = {"depot", DepotGrid};
 
 // Each map is built once per process, when a test first needs it: depot and
 // the maze take a few tenths of a second each, and ctest runs every test in
@@ -159,16 +165,19 @@ const TestMap& MapNamed(const std::string& name) {
   if (!slot) {
     const auto spec = std::find_if(std::begin(kMaps), std::end(kMaps),
                                    [&](const MapSpec& m) { return m.name == name; });
-    if (spec == std::end(kMaps)) throw std::logic_error("no test map " + name);
+    const MapSpec* found = spec != std::end(kMaps) ? &*spec
+                           : name == kDepot.name   ? &kDepot
+                                                   : nullptr;
+    if (found == nullptr) throw std::logic_error("no test map " + name);
     slot = std::make_unique<TestMap>();
     slot->name = name;
-    slot->map = std::make_unique<OfflineMap>(spec->make(), OfflineMapParams{});
+    slot->map = std::make_unique<OfflineMap>(found->make(), OfflineMapParams{});
     slot->free_label = FreeComponents(*slot->map, &slot->free_components);
   }
   return *slot;
 }
 
-// Every map: depot, the maze and the small ones.
+// Every map of the project: the maze and the small ones.
 std::vector<std::reference_wrapper<const TestMap>> Maps() {
   std::vector<std::reference_wrapper<const TestMap>> out;
   for (const MapSpec& m : kMaps) out.push_back(std::cref(MapNamed(m.name)));
@@ -214,6 +223,28 @@ class OfflineMapInvariantsTest : public ::testing::Test {};
 class OfflineMapRouteTest : public ::testing::Test {};
 class OfflineMapTurnsTest : public ::testing::Test {};
 
+// The same checks on depot: they skip, naming the file, without ../shared.
+class DepotMapTest : public ::testing::Test {
+ protected:
+  void SetUp() override { EVACSIM_REQUIRE_SHARED_DATA(kDepotYaml); }
+  static const TestMap& Depot() { return MapNamed(kDepot.name); }
+};
+class OfflineMapInvariantsSharedData : public DepotMapTest {};
+class OfflineMapRouteSharedData : public DepotMapTest {};
+class OfflineMapTurnsSharedData : public DepotMapTest {};
+
+// A figure of map t for RecordProperty: "<map>.<what>", the map's name with
+// '_' for what is not a letter or a digit ("L_corridor.coverage").
+std::string Figure(const TestMap& t, const std::string& what) {
+  std::string key;
+  for (char c : t.name) {
+    const bool word = std::isalnum(static_cast<unsigned char>(c));
+    if (word || (!key.empty() && key.back() != '_')) key += word ? c : '_';
+  }
+  while (!key.empty() && key.back() == '_') key.pop_back();
+  return key + "." + what;
+}
+
 // Calls visit(x, y) for the cells of e's bounding box that are in the grid.
 template <typename Visit>
 void ForEachCellInBox(const OccupancyGrid& g, const Ellipse& e, Visit visit) {
@@ -250,262 +281,316 @@ std::string Cell(int x, int y) {
 
 // ---------------------------------------------------------------- invariants
 
-TEST_F(OfflineMapInvariantsTest, NoEllipseHoldsTheCentreOfABlockedCell) {
-  for (const TestMap& t : Maps()) {
-    SCOPED_TRACE(t.name);
-    const OfflineMap& map = *t.map;
-    const OccupancyGrid& g = map.grid();
-    ASSERT_FALSE(map.ellipses().empty());
-    long bad = 0;
-    std::string first;
-    for (int e = 0; e < int(map.ellipses().size()); ++e) {
-      const Ellipse& el = map.ellipses()[e];
-      EXPECT_TRUE(IsWellFormed(el)) << "ellipse " << e;
-      ForEachCellInBox(g, el, [&](int x, int y) {
-        if (map.Blocked(x, y) && el.Level(g.CellCenter(x, y)) <= 1.0) {
-          if (bad++ == 0) first = "ellipse " + std::to_string(e) + " holds cell " + Cell(x, y);
-        }
-      });
-    }
-    EXPECT_EQ(bad, 0) << first;
+void ExpectNoEllipseHoldsTheCentreOfABlockedCell(const TestMap& t) {
+  SCOPED_TRACE(t.name);
+  const OfflineMap& map = *t.map;
+  const OccupancyGrid& g = map.grid();
+  ASSERT_FALSE(map.ellipses().empty());
+  long bad = 0;
+  std::string first;
+  for (int e = 0; e < int(map.ellipses().size()); ++e) {
+    const Ellipse& el = map.ellipses()[e];
+    EXPECT_TRUE(IsWellFormed(el)) << "ellipse " << e;
+    ForEachCellInBox(g, el, [&](int x, int y) {
+      if (map.Blocked(x, y) && el.Level(g.CellCenter(x, y)) <= 1.0) {
+        if (bad++ == 0) first = "ellipse " + std::to_string(e) + " holds cell " + Cell(x, y);
+      }
+    });
   }
+  EXPECT_EQ(bad, 0) << first;
+}
+
+TEST_F(OfflineMapInvariantsTest, NoEllipseHoldsTheCentreOfABlockedCell) {
+  for (const TestMap& t : Maps()) ExpectNoEllipseHoldsTheCentreOfABlockedCell(t);
+}
+
+TEST_F(OfflineMapInvariantsSharedData, NoEllipseHoldsTheCentreOfABlockedCell) {
+  ExpectNoEllipseHoldsTheCentreOfABlockedCell(Depot());
 }
 
 // Outside the map is blocked too (BlockedAt, and the clearance is capped by
 // the border), so no ellipse reaches beyond it by more than a cell.
-TEST_F(OfflineMapInvariantsTest, EllipsesStayInsideTheMap) {
-  for (const TestMap& t : Maps()) {
-    SCOPED_TRACE(t.name);
-    const OccupancyGrid& g = t.map->grid();
-    const Eigen::Vector2d lo = g.origin.array() - g.resolution;
-    const Eigen::Vector2d hi =
-        g.origin + Eigen::Vector2d(g.width + 1.0, g.height + 1.0) * g.resolution;
-    int outside = 0;
-    double worst = 0.0;
-    for (const Ellipse& e : t.map->ellipses()) {
-      const Eigen::Matrix2d inv = e.shape.inverse();
-      const Eigen::Vector2d ext(std::sqrt(inv(0, 0)), std::sqrt(inv(1, 1)));
-      const double beyond = std::max(((e.center - ext) - lo).cwiseMin(0.0).cwiseAbs().maxCoeff(),
-                                     ((e.center + ext) - hi).cwiseMax(0.0).maxCoeff());
-      outside += beyond > 0.0;
-      worst = std::max(worst, beyond);
-    }
-    EXPECT_EQ(outside, 0) << outside << " of " << t.map->ellipses().size()
-                          << " ellipses reach beyond the map, the worst by " << worst << " m";
+void ExpectEllipsesStayInsideTheMap(const TestMap& t) {
+  SCOPED_TRACE(t.name);
+  const OccupancyGrid& g = t.map->grid();
+  const Eigen::Vector2d lo = g.origin.array() - g.resolution;
+  const Eigen::Vector2d hi =
+      g.origin + Eigen::Vector2d(g.width + 1.0, g.height + 1.0) * g.resolution;
+  int outside = 0;
+  double worst = 0.0;
+  for (const Ellipse& e : t.map->ellipses()) {
+    const Eigen::Matrix2d inv = e.shape.inverse();
+    const Eigen::Vector2d ext(std::sqrt(inv(0, 0)), std::sqrt(inv(1, 1)));
+    const double beyond = std::max(((e.center - ext) - lo).cwiseMin(0.0).cwiseAbs().maxCoeff(),
+                                   ((e.center + ext) - hi).cwiseMax(0.0).maxCoeff());
+    outside += beyond > 0.0;
+    worst = std::max(worst, beyond);
   }
+  EXPECT_EQ(outside, 0) << outside << " of " << t.map->ellipses().size()
+                        << " ellipses reach beyond the map, the worst by " << worst << " m";
+}
+
+TEST_F(OfflineMapInvariantsTest, EllipsesStayInsideTheMap) {
+  for (const TestMap& t : Maps()) ExpectEllipsesStayInsideTheMap(t);
+}
+
+TEST_F(OfflineMapInvariantsSharedData, EllipsesStayInsideTheMap) {
+  ExpectEllipsesStayInsideTheMap(Depot());
+}
+
+void ExpectCoversNinetyPercentOfTheFreeCellsAndOwnersAreFirstHolders(const TestMap& t) {
+  SCOPED_TRACE(t.name);
+  const OfflineMap& map = *t.map;
+  const OccupancyGrid& g = map.grid();
+  const std::vector<int> first = FirstHolder(map);
+  long free_cells = 0, covered = 0, mismatched = 0;
+  std::string first_mismatch;
+  for (int y = 0; y < g.height; ++y) {
+    for (int x = 0; x < g.width; ++x) {
+      const int f = first[size_t(y) * g.width + x];
+      if (f != map.OwnerOf(x, y) && mismatched++ == 0) {
+        first_mismatch = "cell " + Cell(x, y) + ": OwnerOf " + std::to_string(map.OwnerOf(x, y)) +
+                         ", first holder " + std::to_string(f);
+      }
+      if (map.Blocked(x, y)) continue;
+      ++free_cells;
+      covered += f >= 0;
+    }
+  }
+  EXPECT_EQ(mismatched, 0) << first_mismatch;
+  ASSERT_GT(free_cells, 0);
+  const double coverage = double(covered) / free_cells;
+  EXPECT_GE(coverage, 0.9);
+  EXPECT_EQ(std::lround(map.coverage() * free_cells), covered);
+  EXPECT_NEAR(map.coverage(), coverage, 1e-12);
+  RecordFigure(Figure(t, "width"), g.width);
+  RecordFigure(Figure(t, "height"), g.height);
+  RecordFigure(Figure(t, "free_cells"), free_cells);
+  RecordFigure(Figure(t, "coverage"), coverage);
+  RecordFigure(Figure(t, "ellipses"), map.ellipses().size());
+  RecordFigure(Figure(t, "nodes"), map.nodes().size());
+  RecordFigure(Figure(t, "edges"), map.edges().size());
+  RecordFigure(Figure(t, "components"), map.components());
+  RecordFigure(Figure(t, "free_4_components"), t.free_components);
 }
 
 TEST_F(OfflineMapInvariantsTest, CoversNinetyPercentOfTheFreeCellsAndOwnersAreFirstHolders) {
-  for (const TestMap& t : Maps()) {
-    SCOPED_TRACE(t.name);
-    const OfflineMap& map = *t.map;
-    const OccupancyGrid& g = map.grid();
-    const std::vector<int> first = FirstHolder(map);
-    long free_cells = 0, covered = 0, mismatched = 0;
-    std::string first_mismatch;
-    for (int y = 0; y < g.height; ++y) {
-      for (int x = 0; x < g.width; ++x) {
-        const int f = first[size_t(y) * g.width + x];
-        if (f != map.OwnerOf(x, y) && mismatched++ == 0) {
-          first_mismatch = "cell " + Cell(x, y) + ": OwnerOf " + std::to_string(map.OwnerOf(x, y)) +
-                           ", first holder " + std::to_string(f);
-        }
-        if (map.Blocked(x, y)) continue;
-        ++free_cells;
-        covered += f >= 0;
-      }
-    }
-    EXPECT_EQ(mismatched, 0) << first_mismatch;
-    ASSERT_GT(free_cells, 0);
-    const double coverage = double(covered) / free_cells;
-    EXPECT_GE(coverage, 0.9);
-    EXPECT_EQ(std::lround(map.coverage() * free_cells), covered);
-    EXPECT_NEAR(map.coverage(), coverage, 1e-12);
-    std::printf(
-        "[ figures  ] %-16s %4dx%-4d free %7ld coverage %.4f ellipses %4zu nodes %4zu "
-        "edges %5zu components %d (free 4-components %d)\n",
-        t.name.c_str(), g.width, g.height, free_cells, coverage, map.ellipses().size(),
-        map.nodes().size(), map.edges().size(), map.components(), t.free_components);
-  }
+  for (const TestMap& t : Maps())
+    ExpectCoversNinetyPercentOfTheFreeCellsAndOwnersAreFirstHolders(t);
+}
+
+TEST_F(OfflineMapInvariantsSharedData, CoversNinetyPercentOfTheFreeCellsAndOwnersAreFirstHolders) {
+  ExpectCoversNinetyPercentOfTheFreeCellsAndOwnersAreFirstHolders(Depot());
 }
 
 // Cells connected through the free space are connected in the overlap graph,
 // and the other way round: the free components that hold a covered cell and
 // the graph's components correspond one to one.
-TEST_F(OfflineMapInvariantsTest, FreeSpaceConnectivityIsTheOverlapGraphs) {
-  for (const TestMap& t : Maps()) {
-    SCOPED_TRACE(t.name);
-    const OfflineMap& map = *t.map;
-    const OccupancyGrid& g = map.grid();
-    long adjacent_split = 0;
-    std::string first_split;
-    std::map<int, std::set<int>> graph_of_free, free_of_graph;
-    for (int y = 0; y < g.height; ++y) {
-      for (int x = 0; x < g.width; ++x) {
-        if (map.Blocked(x, y) || map.OwnerOf(x, y) < 0) continue;
-        const int c = map.ComponentOf(map.OwnerOf(x, y));
-        graph_of_free[t.free_label[size_t(y) * g.width + x]].insert(c);
-        free_of_graph[c].insert(t.free_label[size_t(y) * g.width + x]);
-        const int nx[2] = {x + 1, x}, ny[2] = {y, y + 1};
-        for (int k = 0; k < 2; ++k) {
-          if (!g.InBounds(nx[k], ny[k]) || map.Blocked(nx[k], ny[k])) continue;
-          const int o = map.OwnerOf(nx[k], ny[k]);
-          if (o >= 0 && map.ComponentOf(o) != c && adjacent_split++ == 0) {
-            first_split = "cells " + Cell(x, y) + " and " + Cell(nx[k], ny[k]);
-          }
+void ExpectFreeSpaceConnectivityIsTheOverlapGraphs(const TestMap& t) {
+  SCOPED_TRACE(t.name);
+  const OfflineMap& map = *t.map;
+  const OccupancyGrid& g = map.grid();
+  long adjacent_split = 0;
+  std::string first_split;
+  std::map<int, std::set<int>> graph_of_free, free_of_graph;
+  for (int y = 0; y < g.height; ++y) {
+    for (int x = 0; x < g.width; ++x) {
+      if (map.Blocked(x, y) || map.OwnerOf(x, y) < 0) continue;
+      const int c = map.ComponentOf(map.OwnerOf(x, y));
+      graph_of_free[t.free_label[size_t(y) * g.width + x]].insert(c);
+      free_of_graph[c].insert(t.free_label[size_t(y) * g.width + x]);
+      const int nx[2] = {x + 1, x}, ny[2] = {y, y + 1};
+      for (int k = 0; k < 2; ++k) {
+        if (!g.InBounds(nx[k], ny[k]) || map.Blocked(nx[k], ny[k])) continue;
+        const int o = map.OwnerOf(nx[k], ny[k]);
+        if (o >= 0 && map.ComponentOf(o) != c && adjacent_split++ == 0) {
+          first_split = "cells " + Cell(x, y) + " and " + Cell(nx[k], ny[k]);
         }
       }
     }
-    EXPECT_EQ(adjacent_split, 0) << "4-adjacent covered cells in different graph components, "
-                                 << "first " << first_split;
-    for (const auto& [free, graphs] : graph_of_free) {
-      EXPECT_EQ(graphs.size(), 1u)
-          << "free component " << free << " spans " << graphs.size() << " graph components";
-    }
-    for (const auto& [graph, frees] : free_of_graph) {
-      EXPECT_EQ(frees.size(), 1u) << "graph component " << graph << " spans " << frees.size()
-                                  << " free components";
-    }
-    EXPECT_EQ(map.components(), int(graph_of_free.size()));
-    for (int e = 0; e < int(map.ellipses().size()); ++e) {
-      ASSERT_GE(map.ComponentOf(e), 0);
-      ASSERT_LT(map.ComponentOf(e), map.components());
-    }
+  }
+  EXPECT_EQ(adjacent_split, 0) << "4-adjacent covered cells in different graph components, "
+                               << "first " << first_split;
+  for (const auto& [free, graphs] : graph_of_free) {
+    EXPECT_EQ(graphs.size(), 1u) << "free component " << free << " spans " << graphs.size()
+                                 << " graph components";
+  }
+  for (const auto& [graph, frees] : free_of_graph) {
+    EXPECT_EQ(frees.size(), 1u) << "graph component " << graph << " spans " << frees.size()
+                                << " free components";
+  }
+  EXPECT_EQ(map.components(), int(graph_of_free.size()));
+  for (int e = 0; e < int(map.ellipses().size()); ++e) {
+    ASSERT_GE(map.ComponentOf(e), 0);
+    ASSERT_LT(map.ComponentOf(e), map.components());
+  }
+}
+
+TEST_F(OfflineMapInvariantsTest, FreeSpaceConnectivityIsTheOverlapGraphs) {
+  for (const TestMap& t : Maps()) ExpectFreeSpaceConnectivityIsTheOverlapGraphs(t);
+}
+
+TEST_F(OfflineMapInvariantsSharedData, FreeSpaceConnectivityIsTheOverlapGraphs) {
+  ExpectFreeSpaceConnectivityIsTheOverlapGraphs(Depot());
+}
+
+void ExpectNodesBelongToOverlappingPairs(const TestMap& t) {
+  SCOPED_TRACE(t.name);
+  const OfflineMap& map = *t.map;
+  const int m = int(map.ellipses().size());
+  for (size_t k = 0; k < map.nodes().size(); ++k) {
+    const RouteNode& n = map.nodes()[k];
+    ASSERT_TRUE(n.ellipse_a >= 0 && n.ellipse_a < m && n.ellipse_b >= 0 && n.ellipse_b < m)
+        << "node " << k;
+    EXPECT_NE(n.ellipse_a, n.ellipse_b) << "node " << k;
+    EXPECT_GE(n.depth, 0.0) << "node " << k;
+    EXPECT_LE(n.depth, 1.0) << "node " << k;
+    const double la = map.ellipses()[n.ellipse_a].Level(n.position);
+    const double lb = map.ellipses()[n.ellipse_b].Level(n.position);
+    EXPECT_LE(std::max(la, lb), 1.0) << "node " << k << " is not inside both ellipses";
+    EXPECT_LE(std::max(la, lb), 1.0 - n.depth + 1e-6) << "node " << k;
+    EXPECT_EQ(map.ComponentOf(n.ellipse_a), map.ComponentOf(n.ellipse_b)) << "node " << k;
+    // The depth is the Gilitschenski-Hanebeck K of the pair.
+    const Overlap o = TestOverlap(map.ellipses()[n.ellipse_a], map.ellipses()[n.ellipse_b]);
+    EXPECT_NEAR(o.depth, n.depth, 1e-9) << "node " << k;
+    EXPECT_FALSE(map.BlockedAt(n.position)) << "node " << k;
   }
 }
 
 TEST_F(OfflineMapInvariantsTest, NodesBelongToOverlappingPairs) {
-  for (const TestMap& t : Maps()) {
-    SCOPED_TRACE(t.name);
-    const OfflineMap& map = *t.map;
-    const int m = int(map.ellipses().size());
-    for (size_t k = 0; k < map.nodes().size(); ++k) {
-      const RouteNode& n = map.nodes()[k];
-      ASSERT_TRUE(n.ellipse_a >= 0 && n.ellipse_a < m && n.ellipse_b >= 0 && n.ellipse_b < m)
-          << "node " << k;
-      EXPECT_NE(n.ellipse_a, n.ellipse_b) << "node " << k;
-      EXPECT_GE(n.depth, 0.0) << "node " << k;
-      EXPECT_LE(n.depth, 1.0) << "node " << k;
-      const double la = map.ellipses()[n.ellipse_a].Level(n.position);
-      const double lb = map.ellipses()[n.ellipse_b].Level(n.position);
-      EXPECT_LE(std::max(la, lb), 1.0) << "node " << k << " is not inside both ellipses";
-      EXPECT_LE(std::max(la, lb), 1.0 - n.depth + 1e-6) << "node " << k;
-      EXPECT_EQ(map.ComponentOf(n.ellipse_a), map.ComponentOf(n.ellipse_b)) << "node " << k;
-      // The depth is the Gilitschenski-Hanebeck K of the pair.
-      const Overlap o = TestOverlap(map.ellipses()[n.ellipse_a], map.ellipses()[n.ellipse_b]);
-      EXPECT_NEAR(o.depth, n.depth, 1e-9) << "node " << k;
-      EXPECT_FALSE(map.BlockedAt(n.position)) << "node " << k;
-    }
-  }
+  for (const TestMap& t : Maps()) ExpectNodesBelongToOverlappingPairs(t);
+}
+
+TEST_F(OfflineMapInvariantsSharedData, NodesBelongToOverlappingPairs) {
+  ExpectNodesBelongToOverlappingPairs(Depot());
 }
 
 // Each node is inside both ellipses of its pair with its depth as the
 // margin: level <= 1 - depth + 1e-9 in both.
+void ExpectNodesLieInsideBothEllipsesWithTheirDepthAsMargin(const TestMap& t) {
+  SCOPED_TRACE(t.name);
+  const OfflineMap& map = *t.map;
+  double worst = -1.0;
+  int over = 0, worst_node = -1;
+  for (size_t k = 0; k < map.nodes().size(); ++k) {
+    const RouteNode& n = map.nodes()[k];
+    const double level = std::max(map.ellipses()[n.ellipse_a].Level(n.position),
+                                  map.ellipses()[n.ellipse_b].Level(n.position));
+    const double excess = level - (1.0 - n.depth);
+    over += excess > 1e-9;
+    if (excess > worst) worst = excess, worst_node = int(k);
+  }
+  EXPECT_LE(worst, 1e-9) << over << " of " << map.nodes().size()
+                         << " nodes have a level above 1 - depth + 1e-9; worst excess " << worst
+                         << " at node " << worst_node;
+}
+
 TEST_F(OfflineMapInvariantsTest, NodesLieInsideBothEllipsesWithTheirDepthAsMargin) {
-  for (const TestMap& t : Maps()) {
-    SCOPED_TRACE(t.name);
-    const OfflineMap& map = *t.map;
-    double worst = -1.0;
-    int over = 0, worst_node = -1;
-    for (size_t k = 0; k < map.nodes().size(); ++k) {
-      const RouteNode& n = map.nodes()[k];
-      const double level = std::max(map.ellipses()[n.ellipse_a].Level(n.position),
-                                    map.ellipses()[n.ellipse_b].Level(n.position));
-      const double excess = level - (1.0 - n.depth);
-      over += excess > 1e-9;
-      if (excess > worst) worst = excess, worst_node = int(k);
-    }
-    EXPECT_LE(worst, 1e-9) << over << " of " << map.nodes().size()
-                           << " nodes have a level above 1 - depth + 1e-9; worst excess " << worst
-                           << " at node " << worst_node;
+  for (const TestMap& t : Maps()) ExpectNodesLieInsideBothEllipsesWithTheirDepthAsMargin(t);
+}
+
+TEST_F(OfflineMapInvariantsSharedData, NodesLieInsideBothEllipsesWithTheirDepthAsMargin) {
+  ExpectNodesLieInsideBothEllipsesWithTheirDepthAsMargin(Depot());
+}
+
+void ExpectEdgesJoinNodesInsideTheirEllipse(const TestMap& t) {
+  SCOPED_TRACE(t.name);
+  const OfflineMap& map = *t.map;
+  const int v = int(map.nodes().size()), m = int(map.ellipses().size());
+  std::set<std::pair<int, int>> pairs;
+  for (size_t i = 0; i < map.edges().size(); ++i) {
+    const RouteEdge& e = map.edges()[i];
+    ASSERT_TRUE(e.from >= 0 && e.from < v && e.to >= 0 && e.to < v) << "edge " << i;
+    ASSERT_TRUE(e.ellipse >= 0 && e.ellipse < m) << "edge " << i;
+    EXPECT_NE(e.from, e.to) << "edge " << i;
+    EXPECT_TRUE(pairs.insert({std::min(e.from, e.to), std::max(e.from, e.to)}).second)
+        << "edge " << i << " repeats a pair";
+    const Ellipse& el = map.ellipses()[e.ellipse];
+    const Eigen::Vector2d a = map.nodes()[e.from].position, b = map.nodes()[e.to].position;
+    EXPECT_LE(el.Level(a), 1.0 + 1e-12) << "edge " << i;
+    EXPECT_LE(el.Level(b), 1.0 + 1e-12) << "edge " << i;
+    // Lengths are kept in single precision for Floyd-Warshall.
+    EXPECT_NEAR(e.length, (a - b).norm(), 1e-6 * std::max(1.0, (a - b).norm())) << "edge " << i;
   }
 }
 
 TEST_F(OfflineMapInvariantsTest, EdgesJoinNodesInsideTheirEllipse) {
-  for (const TestMap& t : Maps()) {
-    SCOPED_TRACE(t.name);
-    const OfflineMap& map = *t.map;
-    const int v = int(map.nodes().size()), m = int(map.ellipses().size());
-    std::set<std::pair<int, int>> pairs;
-    for (size_t i = 0; i < map.edges().size(); ++i) {
-      const RouteEdge& e = map.edges()[i];
-      ASSERT_TRUE(e.from >= 0 && e.from < v && e.to >= 0 && e.to < v) << "edge " << i;
-      ASSERT_TRUE(e.ellipse >= 0 && e.ellipse < m) << "edge " << i;
-      EXPECT_NE(e.from, e.to) << "edge " << i;
-      EXPECT_TRUE(pairs.insert({std::min(e.from, e.to), std::max(e.from, e.to)}).second)
-          << "edge " << i << " repeats a pair";
-      const Ellipse& el = map.ellipses()[e.ellipse];
-      const Eigen::Vector2d a = map.nodes()[e.from].position, b = map.nodes()[e.to].position;
-      EXPECT_LE(el.Level(a), 1.0 + 1e-12) << "edge " << i;
-      EXPECT_LE(el.Level(b), 1.0 + 1e-12) << "edge " << i;
-      // Lengths are kept in single precision for Floyd-Warshall.
-      EXPECT_NEAR(e.length, (a - b).norm(), 1e-6 * std::max(1.0, (a - b).norm())) << "edge " << i;
-    }
-  }
+  for (const TestMap& t : Maps()) ExpectEdgesJoinNodesInsideTheirEllipse(t);
+}
+
+TEST_F(OfflineMapInvariantsSharedData, EdgesJoinNodesInsideTheirEllipse) {
+  ExpectEdgesJoinNodesInsideTheirEllipse(Depot());
 }
 
 // Each edge goes through the widest ellipse (largest minor semi-axis) that
 // holds both of its nodes, and costs its length times the narrowness
 // penalty of that ellipse; no ellipse holding both nodes costs less.
-TEST_F(OfflineMapInvariantsTest, EdgesTakeTheWidestEllipseHoldingBothNodes) {
+void ExpectEdgesTakeTheWidestEllipseHoldingBothNodes(const TestMap& t) {
   const OfflineMapParams params;
   const auto cost_in = [&](double length, double b) {
     return length *
            (1.0 + params.narrow_penalty * (1.0 - std::min(b, params.wide_m) / params.wide_m));
   };
-  for (const TestMap& t : MapsAndCommitted()) {
-    SCOPED_TRACE(t.name);
-    const OfflineMap& map = *t.map;
-    const std::vector<Ellipse>& el = map.ellipses();
-    std::vector<double> b(el.size());
-    for (size_t i = 0; i < el.size(); ++i) b[i] = MinorSemiAxis(el[i]);
-    long narrower = 0, below_wide = 0, dearer = 0, bad_cost = 0, outside = 0;
-    double worst_gap = 0.0;
-    std::string first_narrower, first_dearer;
-    for (size_t i = 0; i < map.edges().size(); ++i) {
-      const RouteEdge& e = map.edges()[i];
-      const Eigen::Vector2d p = map.nodes()[e.from].position, q = map.nodes()[e.to].position;
-      outside += !(el[e.ellipse].Contains(p) && el[e.ellipse].Contains(q));
-      if (std::abs(e.cost - cost_in(e.length, b[e.ellipse])) > 1e-9 * std::max(1.0, e.cost)) {
-        ++bad_cost;
-      }
-      int widest = e.ellipse;
-      double cheapest = e.cost;
-      for (int k = 0; k < int(el.size()); ++k) {
-        if (!el[k].Contains(p) || !el[k].Contains(q)) continue;
-        if (b[k] > b[widest]) widest = k;
-        cheapest = std::min(cheapest, cost_in(e.length, b[k]));
-      }
-      if (widest != e.ellipse) {
-        worst_gap = std::max(worst_gap, b[widest] - b[e.ellipse]);
-        below_wide += b[e.ellipse] < params.wide_m;
-        if (narrower++ == 0) {
-          std::ostringstream msg;
-          msg << "edge " << i << " (nodes " << e.from << ", " << e.to << ") takes ellipse "
-              << e.ellipse << " with b = " << b[e.ellipse] << " m; ellipse " << widest
-              << " holds both nodes with b = " << b[widest] << " m";
-          first_narrower = msg.str();
-        }
-      }
-      if (cheapest < e.cost - 1e-9 * std::max(1.0, e.cost) && dearer++ == 0) {
+  SCOPED_TRACE(t.name);
+  const OfflineMap& map = *t.map;
+  const std::vector<Ellipse>& el = map.ellipses();
+  std::vector<double> b(el.size());
+  for (size_t i = 0; i < el.size(); ++i) b[i] = MinorSemiAxis(el[i]);
+  long narrower = 0, below_wide = 0, dearer = 0, bad_cost = 0, outside = 0;
+  double worst_gap = 0.0;
+  std::string first_narrower, first_dearer;
+  for (size_t i = 0; i < map.edges().size(); ++i) {
+    const RouteEdge& e = map.edges()[i];
+    const Eigen::Vector2d p = map.nodes()[e.from].position, q = map.nodes()[e.to].position;
+    outside += !(el[e.ellipse].Contains(p) && el[e.ellipse].Contains(q));
+    if (std::abs(e.cost - cost_in(e.length, b[e.ellipse])) > 1e-9 * std::max(1.0, e.cost)) {
+      ++bad_cost;
+    }
+    int widest = e.ellipse;
+    double cheapest = e.cost;
+    for (int k = 0; k < int(el.size()); ++k) {
+      if (!el[k].Contains(p) || !el[k].Contains(q)) continue;
+      if (b[k] > b[widest]) widest = k;
+      cheapest = std::min(cheapest, cost_in(e.length, b[k]));
+    }
+    if (widest != e.ellipse) {
+      worst_gap = std::max(worst_gap, b[widest] - b[e.ellipse]);
+      below_wide += b[e.ellipse] < params.wide_m;
+      if (narrower++ == 0) {
         std::ostringstream msg;
-        msg << "edge " << i << " costs " << e.cost << ", another holder " << cheapest;
-        first_dearer = msg.str();
+        msg << "edge " << i << " (nodes " << e.from << ", " << e.to << ") takes ellipse "
+            << e.ellipse << " with b = " << b[e.ellipse] << " m; ellipse " << widest
+            << " holds both nodes with b = " << b[widest] << " m";
+        first_narrower = msg.str();
       }
     }
-    std::printf(
-        "[ figures  ] %-18s %zu edges: %ld not in the widest holder (worst by %.3f m, %ld "
-        "of them in one narrower than wide_m), %ld not the cheapest\n",
-        t.name.c_str(), map.edges().size(), narrower, worst_gap, below_wide, dearer);
-    EXPECT_EQ(outside, 0) << "edges whose ellipse does not hold both nodes";
-    EXPECT_EQ(bad_cost, 0) << "edges whose cost is not length x the narrowness penalty";
-    EXPECT_EQ(dearer, 0) << dearer << " edges are dearer than through another holder; first "
-                         << first_dearer;
-    EXPECT_EQ(narrower, 0) << narrower << " of " << map.edges().size()
-                           << " edges are not in the widest ellipse holding both nodes ("
-                           << below_wide << " of them in one narrower than wide_m); first "
-                           << first_narrower;
+    if (cheapest < e.cost - 1e-9 * std::max(1.0, e.cost) && dearer++ == 0) {
+      std::ostringstream msg;
+      msg << "edge " << i << " costs " << e.cost << ", another holder " << cheapest;
+      first_dearer = msg.str();
+    }
   }
+  RecordFigure(Figure(t, "edges"), map.edges().size());
+  RecordFigure(Figure(t, "edges_not_in_the_widest_holder"), narrower);
+  RecordFigure(Figure(t, "widest_holder_worst_gap_m"), worst_gap);
+  RecordFigure(Figure(t, "edges_not_in_the_widest_holder_below_wide_m"), below_wide);
+  RecordFigure(Figure(t, "edges_not_the_cheapest"), dearer);
+  EXPECT_EQ(outside, 0) << "edges whose ellipse does not hold both nodes";
+  EXPECT_EQ(bad_cost, 0) << "edges whose cost is not length x the narrowness penalty";
+  EXPECT_EQ(dearer, 0) << dearer << " edges are dearer than through another holder; first "
+                       << first_dearer;
+  EXPECT_EQ(narrower, 0) << narrower << " of " << map.edges().size()
+                         << " edges are not in the widest ellipse holding both nodes ("
+                         << below_wide << " of them in one narrower than wide_m); first "
+                         << first_narrower;
+}
+
+TEST_F(OfflineMapInvariantsTest, EdgesTakeTheWidestEllipseHoldingBothNodes) {
+  for (const TestMap& t : MapsAndCommitted()) ExpectEdgesTakeTheWidestEllipseHoldingBothNodes(t);
+}
+
+TEST_F(OfflineMapInvariantsSharedData, EdgesTakeTheWidestEllipseHoldingBothNodes) {
+  ExpectEdgesTakeTheWidestEllipseHoldingBothNodes(Depot());
 }
 
 int FindRoot(std::vector<int>& parent, int i) {
@@ -515,34 +600,39 @@ int FindRoot(std::vector<int>& parent, int i) {
 
 // What routing needs of the graph: every ellipse that overlaps another holds
 // a node, and the nodes of one overlap component are connected by edges.
-TEST_F(OfflineMapInvariantsTest, RouteGraphIsAsConnectedAsTheOverlaps) {
-  for (const TestMap& t : Maps()) {
-    SCOPED_TRACE(t.name);
-    const OfflineMap& map = *t.map;
-    const int m = int(map.ellipses().size()), v = int(map.nodes().size());
-    std::vector<int> size(map.components(), 0);
-    for (int e = 0; e < m; ++e) ++size[map.ComponentOf(e)];
-    long bare = 0;
-    for (int e = 0; e < m; ++e) {
-      if (size[map.ComponentOf(e)] < 2) continue;
-      const bool holds = std::any_of(map.nodes().begin(), map.nodes().end(), [&](const auto& n) {
-        return map.ellipses()[e].Level(n.position) <= 1.0;
-      });
-      bare += !holds;
-    }
-    EXPECT_EQ(bare, 0) << "ellipses in a shared component hold no node";
-    std::vector<int> parent(v);
-    for (int k = 0; k < v; ++k) parent[k] = k;
-    for (const RouteEdge& e : map.edges())
-      parent[FindRoot(parent, e.from)] = FindRoot(parent, e.to);
-    std::map<int, std::set<int>> roots;
-    for (int k = 0; k < v; ++k) {
-      roots[map.ComponentOf(map.nodes()[k].ellipse_a)].insert(FindRoot(parent, k));
-    }
-    for (const auto& [c, r] : roots) {
-      EXPECT_EQ(r.size(), 1u) << "the nodes of component " << c << " fall apart in " << r.size();
-    }
+void ExpectRouteGraphIsAsConnectedAsTheOverlaps(const TestMap& t) {
+  SCOPED_TRACE(t.name);
+  const OfflineMap& map = *t.map;
+  const int m = int(map.ellipses().size()), v = int(map.nodes().size());
+  std::vector<int> size(map.components(), 0);
+  for (int e = 0; e < m; ++e) ++size[map.ComponentOf(e)];
+  long bare = 0;
+  for (int e = 0; e < m; ++e) {
+    if (size[map.ComponentOf(e)] < 2) continue;
+    const bool holds = std::any_of(map.nodes().begin(), map.nodes().end(), [&](const auto& n) {
+      return map.ellipses()[e].Level(n.position) <= 1.0;
+    });
+    bare += !holds;
   }
+  EXPECT_EQ(bare, 0) << "ellipses in a shared component hold no node";
+  std::vector<int> parent(v);
+  for (int k = 0; k < v; ++k) parent[k] = k;
+  for (const RouteEdge& e : map.edges()) parent[FindRoot(parent, e.from)] = FindRoot(parent, e.to);
+  std::map<int, std::set<int>> roots;
+  for (int k = 0; k < v; ++k) {
+    roots[map.ComponentOf(map.nodes()[k].ellipse_a)].insert(FindRoot(parent, k));
+  }
+  for (const auto& [c, r] : roots) {
+    EXPECT_EQ(r.size(), 1u) << "the nodes of component " << c << " fall apart in " << r.size();
+  }
+}
+
+TEST_F(OfflineMapInvariantsTest, RouteGraphIsAsConnectedAsTheOverlaps) {
+  for (const TestMap& t : Maps()) ExpectRouteGraphIsAsConnectedAsTheOverlaps(t);
+}
+
+TEST_F(OfflineMapInvariantsSharedData, RouteGraphIsAsConnectedAsTheOverlaps) {
+  ExpectRouteGraphIsAsConnectedAsTheOverlaps(Depot());
 }
 
 // ---------------------------------------------------------------- routes
@@ -683,62 +773,74 @@ void ExpectSoundLegs(const OfflineMap& map, const RouteSample& s) {
   EXPECT_LE(polyline, q.length_m + 1e-4);
 }
 
-TEST_F(OfflineMapRouteTest, RandomQueriesGiveSoundLegs) {
-  for (const TestMap& t : Maps()) {
-    SCOPED_TRACE(t.name);
-    const std::vector<RouteSample>& samples = Samples(t);
-    EXPECT_GE(samples.size(), t.name == "depot" || t.name == "maze" ? 90u : 20u);
-    int uncovered = 0;
-    for (const RouteSample& s : samples) {
-      ExpectSoundLegs(*t.map, s);
-      uncovered += !Covered(*t.map, s.start) + !Covered(*t.map, s.goal);
-    }
-    std::printf("[ figures  ] %-16s %zu queries, %d ends in no ellipse\n", t.name.c_str(),
-                samples.size(), uncovered);
+void ExpectRandomQueriesGiveSoundLegs(const TestMap& t) {
+  SCOPED_TRACE(t.name);
+  const std::vector<RouteSample>& samples = Samples(t);
+  EXPECT_GE(samples.size(), t.name == "depot" || t.name == "maze" ? 90u : 20u);
+  int uncovered = 0;
+  for (const RouteSample& s : samples) {
+    ExpectSoundLegs(*t.map, s);
+    uncovered += !Covered(*t.map, s.start) + !Covered(*t.map, s.goal);
   }
+  RecordFigure(Figure(t, "queries"), samples.size());
+  RecordFigure(Figure(t, "ends_in_no_ellipse"), uncovered);
+}
+
+TEST_F(OfflineMapRouteTest, RandomQueriesGiveSoundLegs) {
+  for (const TestMap& t : Maps()) ExpectRandomQueriesGiveSoundLegs(t);
+}
+
+TEST_F(OfflineMapRouteSharedData, RandomQueriesGiveSoundLegs) {
+  ExpectRandomQueriesGiveSoundLegs(Depot());
 }
 
 // The polyline start -> waypoints, sampled every 5 cm, stays in unblocked
 // cells (and in the map).
-TEST_F(OfflineMapRouteTest, RandomQueriesStayInFreeCells) {
-  for (const TestMap& t : Maps()) {
-    SCOPED_TRACE(t.name);
-    const OfflineMap& map = *t.map;
-    int bad_routes = 0;
-    std::string first;
-    for (const RouteSample& s : Samples(t)) {
-      if (s.query.status != RouteStatus::kOk) continue;
-      const Route& r = s.query.route;
-      std::vector<Eigen::Vector2d> line = {s.start};
-      line.insert(line.end(), r.waypoints.begin(), r.waypoints.end());
-      bool bad = false;
-      for (size_t i = 0; i + 1 < line.size() && !bad; ++i) {
-        const int steps = std::max(1, int(std::ceil((line[i + 1] - line[i]).norm() / 0.05)));
-        for (int k = 0; k <= steps && !bad; ++k) {
-          const Eigen::Vector2d p = line[i] + (line[i + 1] - line[i]) * (double(k) / steps);
-          if (!map.BlockedAt(p)) continue;
-          bad = true;
-          if (!bad_routes) {
-            const Eigen::Vector2i c = map.grid().CellOf(p);
-            std::ostringstream msg;
-            msg << Describe(s) << ", leg " << i << " at (" << p.x() << ", " << p.y() << "), level "
-                << r.ellipses[i].Level(p) << " in the leg's ellipse";
-            if (map.grid().InBounds(c.x(), c.y())) {
-              const Eigen::Vector2d centre = map.grid().CellCenter(c.x(), c.y());
-              msg << ", in blocked cell (" << c.x() << ", " << c.y() << ") whose centre is "
-                  << (centre - p).norm() << " m away, at level " << r.ellipses[i].Level(centre);
-            } else {
-              msg << ", outside the map";
-            }
-            first = msg.str();
+void ExpectRandomQueriesStayInFreeCells(const TestMap& t) {
+  SCOPED_TRACE(t.name);
+  const OfflineMap& map = *t.map;
+  int bad_routes = 0;
+  std::string first;
+  for (const RouteSample& s : Samples(t)) {
+    if (s.query.status != RouteStatus::kOk) continue;
+    const Route& r = s.query.route;
+    std::vector<Eigen::Vector2d> line = {s.start};
+    line.insert(line.end(), r.waypoints.begin(), r.waypoints.end());
+    bool bad = false;
+    for (size_t i = 0; i + 1 < line.size() && !bad; ++i) {
+      const int steps = std::max(1, int(std::ceil((line[i + 1] - line[i]).norm() / 0.05)));
+      for (int k = 0; k <= steps && !bad; ++k) {
+        const Eigen::Vector2d p = line[i] + (line[i + 1] - line[i]) * (double(k) / steps);
+        if (!map.BlockedAt(p)) continue;
+        bad = true;
+        if (!bad_routes) {
+          const Eigen::Vector2i c = map.grid().CellOf(p);
+          std::ostringstream msg;
+          msg << Describe(s) << ", leg " << i << " at (" << p.x() << ", " << p.y() << "), level "
+              << r.ellipses[i].Level(p) << " in the leg's ellipse";
+          if (map.grid().InBounds(c.x(), c.y())) {
+            const Eigen::Vector2d centre = map.grid().CellCenter(c.x(), c.y());
+            msg << ", in blocked cell (" << c.x() << ", " << c.y() << ") whose centre is "
+                << (centre - p).norm() << " m away, at level " << r.ellipses[i].Level(centre);
+          } else {
+            msg << ", outside the map";
           }
+          first = msg.str();
         }
       }
-      bad_routes += bad;
     }
-    EXPECT_EQ(bad_routes, 0) << bad_routes << " of " << Samples(t).size()
-                             << " routes enter blocked cells; first: " << first;
+    bad_routes += bad;
   }
+  EXPECT_EQ(bad_routes, 0) << bad_routes << " of " << Samples(t).size()
+                           << " routes enter blocked cells; first: " << first;
+}
+
+TEST_F(OfflineMapRouteTest, RandomQueriesStayInFreeCells) {
+  for (const TestMap& t : Maps()) ExpectRandomQueriesStayInFreeCells(t);
+}
+
+TEST_F(OfflineMapRouteSharedData, RandomQueriesStayInFreeCells) {
+  ExpectRandomQueriesStayInFreeCells(Depot());
 }
 
 void ExpectNearGeodesic(const TestMap& t) {
@@ -762,22 +864,26 @@ void ExpectNearGeodesic(const TestMap& t) {
     }
   }
   ASSERT_GT(n, 0);
-  std::printf(
-      "[ figures  ] %-16s route / grid geodesic: worst %.3f, mean %.3f, %d of %d over 1.6\n",
-      t.name.c_str(), worst, sum / n, over, n);
+  RecordFigure(Figure(t, "routes"), n);
+  RecordFigure(Figure(t, "route_over_geodesic_worst"), worst);
+  RecordFigure(Figure(t, "route_over_geodesic_mean"), sum / n);
+  RecordFigure(Figure(t, "routes_over_1.6_geodesics"), over);
   EXPECT_LE(worst, 1.6) << over << " of " << n
                         << " routes are longer than 1.6 x the 8-connected grid geodesic; worst "
                         << worst_query;
 }
 
-TEST_F(OfflineMapRouteTest, RoutesOnDepotAndMazeAreAtMost1p6TimesTheGridGeodesic) {
-  ExpectNearGeodesic(MapNamed("depot"));
+TEST_F(OfflineMapRouteTest, RoutesOnTheMazeAreAtMost1p6TimesTheGridGeodesic) {
   ExpectNearGeodesic(MapNamed("maze"));
+}
+
+TEST_F(OfflineMapRouteSharedData, RoutesOnDepotAreAtMost1p6TimesTheGridGeodesic) {
+  ExpectNearGeodesic(Depot());
 }
 
 TEST_F(OfflineMapRouteTest, RoutesOnSmallMapsAreAtMost1p6TimesTheGridGeodesic) {
   for (const TestMap& t : Maps()) {
-    if (t.name != "depot" && t.name != "maze") ExpectNearGeodesic(t);
+    if (t.name != "maze") ExpectNearGeodesic(t);
   }
 }
 
@@ -836,16 +942,23 @@ void ExpectLegsHoldTheirEnds(const OfflineMap& map, const RouteSample& s, double
   EXPECT_NEAR(q.length_m, polyline, 1e-9 * std::max(1.0, polyline));
 }
 
+void ExpectRandomQueriesHaveLegsHoldingBothEndsAndThePolylineLength(const TestMap& t) {
+  SCOPED_TRACE(t.name);
+  const std::vector<RouteSample>& samples = SamplesOf(t);
+  EXPECT_GE(samples.size(), 20u);
+  double min_b = std::numeric_limits<double>::infinity();
+  for (const RouteSample& s : samples) ExpectLegsHoldTheirEnds(*t.map, s, &min_b);
+  RecordFigure(Figure(t, "queries"), samples.size());
+  RecordFigure(Figure(t, "narrowest_leg_b_m"), min_b);
+}
+
 TEST_F(OfflineMapRouteTest, RandomQueriesHaveLegsHoldingBothEndsAndThePolylineLength) {
-  for (const TestMap& t : MapsAndCommitted()) {
-    SCOPED_TRACE(t.name);
-    const std::vector<RouteSample>& samples = SamplesOf(t);
-    EXPECT_GE(samples.size(), 20u);
-    double min_b = std::numeric_limits<double>::infinity();
-    for (const RouteSample& s : samples) ExpectLegsHoldTheirEnds(*t.map, s, &min_b);
-    std::printf("[ figures  ] %-18s %zu queries, narrowest leg b = %.3f m\n", t.name.c_str(),
-                samples.size(), min_b);
-  }
+  for (const TestMap& t : MapsAndCommitted())
+    ExpectRandomQueriesHaveLegsHoldingBothEndsAndThePolylineLength(t);
+}
+
+TEST_F(OfflineMapRouteSharedData, RandomQueriesHaveLegsHoldingBothEndsAndThePolylineLength) {
+  ExpectRandomQueriesHaveLegsHoldingBothEndsAndThePolylineLength(Depot());
 }
 
 // Query re-assigns each leg to the widest ellipse (largest minor semi-axis)
@@ -875,26 +988,33 @@ int LegsWithAWiderHolder(const OfflineMap& map, const RouteSample& s, std::strin
   return wider;
 }
 
-TEST_F(OfflineMapRouteTest, RandomQueriesPutEachLegInTheWidestEllipseHoldingItsEnds) {
-  for (const TestMap& t : MapsAndCommitted()) {
-    SCOPED_TRACE(t.name);
-    const OfflineMap& map = *t.map;
-    const std::vector<RouteSample>& samples = SamplesOf(t);
-    int legs = 0, wider = 0, routes = 0;
-    std::string first;
-    for (const RouteSample& s : samples) {
-      const int w = LegsWithAWiderHolder(map, s, &first);
-      wider += w;
-      routes += w > 0;
-      legs += int(s.query.route.waypoints.size());
-    }
-    std::printf(
-        "[ figures  ] %-18s %d legs, %d with a wider ellipse holding both ends (%d routes)\n",
-        t.name.c_str(), legs, wider, routes);
-    EXPECT_EQ(wider, 0) << wider << " of " << legs << " legs (in " << routes
-                        << " routes) have a wider ellipse holding both of their ends; first "
-                        << first;
+void ExpectRandomQueriesPutEachLegInTheWidestEllipseHoldingItsEnds(const TestMap& t) {
+  SCOPED_TRACE(t.name);
+  const OfflineMap& map = *t.map;
+  const std::vector<RouteSample>& samples = SamplesOf(t);
+  int legs = 0, wider = 0, routes = 0;
+  std::string first;
+  for (const RouteSample& s : samples) {
+    const int w = LegsWithAWiderHolder(map, s, &first);
+    wider += w;
+    routes += w > 0;
+    legs += int(s.query.route.waypoints.size());
   }
+  RecordFigure(Figure(t, "legs"), legs);
+  RecordFigure(Figure(t, "legs_with_a_wider_holder"), wider);
+  RecordFigure(Figure(t, "routes_with_a_wider_holder"), routes);
+  EXPECT_EQ(wider, 0) << wider << " of " << legs << " legs (in " << routes
+                      << " routes) have a wider ellipse holding both of their ends; first "
+                      << first;
+}
+
+TEST_F(OfflineMapRouteTest, RandomQueriesPutEachLegInTheWidestEllipseHoldingItsEnds) {
+  for (const TestMap& t : MapsAndCommitted())
+    ExpectRandomQueriesPutEachLegInTheWidestEllipseHoldingItsEnds(t);
+}
+
+TEST_F(OfflineMapRouteSharedData, RandomQueriesPutEachLegInTheWidestEllipseHoldingItsEnds) {
+  ExpectRandomQueriesPutEachLegInTheWidestEllipseHoldingItsEnds(Depot());
 }
 
 // A straight corridor 3 m wide (2.5 m once inflated by 0.25 m) and 38 m long:
@@ -934,19 +1054,21 @@ TEST_F(OfflineMapRouteTest, RouteAlongAStraightCorridorUsesOnlyWideEllipses) {
     min_b = std::min(min_b, b);
     legs += int(s.query.route.ellipses.size());
   }
-  std::printf(
-      "[ figures  ] straight corridor %zu ellipses (widest b = %.3f m), %d legs in 4 routes, "
-      "narrowest leg b = %.3f m\n",
-      map.ellipses().size(), widest, legs, min_b);
+  RecordFigure("ellipses", map.ellipses().size());
+  RecordFigure("widest_b_m", widest);
+  RecordFigure("legs_in_4_routes", legs);
+  RecordFigure("narrowest_leg_b_m", min_b);
 }
 
 // The simple scene's routes (from its person's and its UAV's start to its
 // exit) on the committed map: every leg is in an ellipse of minor semi-axis
-// b >= 0.5 m, none in a sliver along a wall. Measured: 10 legs, the narrowest
-// b = 0.87 m.
+// b >= 0.5 m, none in a sliver along a wall. Measured: 9 legs from the
+// person's start, the narrowest b = 0.87 m, and 8 from the UAV's, 0.80 m.
 TEST_F(OfflineMapRouteTest, SimpleSceneRouteHasNoNarrowLeg) {
   const TestMap& t = CommittedMap("simple");
-  for (const Eigen::Vector2d& start : {Eigen::Vector2d(1.5, 13.0), Eigen::Vector2d(3.0, 13.0)}) {
+  const std::pair<std::string, Eigen::Vector2d> starts[] = {{"person", {1.5, 13.0}},
+                                                            {"uav", {3.0, 13.0}}};
+  for (const auto& [who, start] : starts) {
     RouteSample s;
     s.start = start;
     s.goal = {52.0, 36.7};
@@ -958,10 +1080,9 @@ TEST_F(OfflineMapRouteTest, SimpleSceneRouteHasNoNarrowLeg) {
     for (size_t i = 0; i < s.query.route.ellipses.size(); ++i) {
       EXPECT_GE(MinorSemiAxis(s.query.route.ellipses[i]), 0.5) << "leg " << i;
     }
-    std::printf(
-        "[ figures  ] simple route from (%.1f, %.1f): %zu legs, %.2f m, narrowest b = "
-        "%.3f m\n",
-        start.x(), start.y(), s.query.route.ellipses.size(), s.query.length_m, min_b);
+    RecordFigure(who + ".legs", s.query.route.ellipses.size());
+    RecordFigure(who + ".length_m", s.query.length_m);
+    RecordFigure(who + ".narrowest_leg_b_m", min_b);
   }
 }
 
@@ -986,8 +1107,8 @@ TEST_F(OfflineMapRouteTest, SealedClosetWithoutAnEllipseIsUnreachable) {
 
 // The same on depot: its free pockets that hold no ellipse and are cut off
 // (8-connected) from everything else cannot reach the main floor.
-TEST_F(OfflineMapRouteTest, DepotPocketsWithoutAnEllipseAreUnreachable) {
-  const OfflineMap& map = *MapNamed("depot").map;
+TEST_F(OfflineMapRouteSharedData, DepotPocketsWithoutAnEllipseAreUnreachable) {
+  const OfflineMap& map = *Depot().map;
   const OccupancyGrid& g = map.grid();
   int count = 0;
   const std::vector<int> label = FreeComponents(map, &count, /*eight=*/true);
@@ -1014,8 +1135,8 @@ TEST_F(OfflineMapRouteTest, DepotPocketsWithoutAnEllipseAreUnreachable) {
       first = msg.str();
     }
   }
-  std::printf("[ figures  ] depot            %d free pockets without an ellipse, %d routed\n",
-              pockets, routed);
+  RecordFigure("pockets_without_an_ellipse", pockets);
+  RecordFigure("pockets_routed", routed);
   EXPECT_EQ(routed, 0) << routed << " of " << pockets << " sealed pockets are routed; first "
                        << first;
 }
@@ -1199,27 +1320,38 @@ std::map<TurnType, int> CountTurns(const OfflineMap& map) {
   return n;
 }
 
-TEST_F(OfflineMapTurnsTest, MazeHasQuarterTAndCrossTurnsAndDepotIsReported) {
-  for (const char* name : {"maze", "depot"}) {
-    const OfflineMap& map = *MapNamed(name).map;
-    std::map<TurnType, int> n = CountTurns(map);
-    std::printf("[ figures  ] %-16s turns: quarter %d, T %d, cross %d, other %d\n", name,
-                n[TurnType::kQuarter], n[TurnType::kT], n[TurnType::kCross], n[TurnType::kOther]);
-    for (size_t i = 0; i < map.turns().size(); ++i) {
-      const TurningPoint& t = map.turns()[i];
-      EXPECT_EQ(t.type, t.ways_on <= 1   ? TurnType::kQuarter
-                        : t.ways_on == 2 ? TurnType::kT
-                        : t.ways_on == 3 ? TurnType::kCross
-                                         : TurnType::kOther)
-          << name << " turn " << i;
-      const Eigen::Vector2i c = map.grid().CellOf(t.position);
-      EXPECT_TRUE(map.grid().InBounds(c.x(), c.y())) << name << " turn " << i;
-    }
+// Each turn's type follows from its ways on, and it lies in the map; the
+// counts per type go to the report.
+void ExpectTurnsAreTyped(const TestMap& m) {
+  SCOPED_TRACE(m.name);
+  const OfflineMap& map = *m.map;
+  std::map<TurnType, int> n = CountTurns(map);
+  RecordFigure(Figure(m, "quarter_turns"), n[TurnType::kQuarter]);
+  RecordFigure(Figure(m, "T_turns"), n[TurnType::kT]);
+  RecordFigure(Figure(m, "cross_turns"), n[TurnType::kCross]);
+  RecordFigure(Figure(m, "other_turns"), n[TurnType::kOther]);
+  for (size_t i = 0; i < map.turns().size(); ++i) {
+    const TurningPoint& t = map.turns()[i];
+    EXPECT_EQ(t.type, t.ways_on <= 1   ? TurnType::kQuarter
+                      : t.ways_on == 2 ? TurnType::kT
+                      : t.ways_on == 3 ? TurnType::kCross
+                                       : TurnType::kOther)
+        << "turn " << i;
+    const Eigen::Vector2i c = map.grid().CellOf(t.position);
+    EXPECT_TRUE(map.grid().InBounds(c.x(), c.y())) << "turn " << i;
   }
+}
+
+TEST_F(OfflineMapTurnsTest, MazeHasQuarterTAndCrossTurns) {
+  ExpectTurnsAreTyped(MapNamed("maze"));
   std::map<TurnType, int> maze = CountTurns(*MapNamed("maze").map);
   EXPECT_GT(maze[TurnType::kQuarter], 0);
   EXPECT_GT(maze[TurnType::kT], 0);
   EXPECT_GT(maze[TurnType::kCross], 0);
+}
+
+TEST_F(OfflineMapTurnsSharedData, DepotTurnsAreReported) {
+  ExpectTurnsAreTyped(Depot());
 }
 
 TEST_F(OfflineMapTurnsTest, ContextSumCountsTurnsWithinTheRadius) {
@@ -1250,8 +1382,8 @@ TEST_F(OfflineMapTurnsTest, ContextSumCountsTurnsWithinTheRadius) {
 
 // ---------------------------------------------------------------- determinism
 
-TEST_F(OfflineMapInvariantsTest, DepotBuildsTheSameTwice) {
-  const OfflineMap& a = *MapNamed("depot").map;
+TEST_F(OfflineMapInvariantsSharedData, DepotBuildsTheSameTwice) {
+  const OfflineMap& a = *Depot().map;
   const OfflineMap b(engine::LoadMapServerMap(kDepotYaml), OfflineMapParams{});
   ASSERT_EQ(a.ellipses().size(), b.ellipses().size());
   for (size_t i = 0; i < a.ellipses().size(); ++i) {
