@@ -163,7 +163,6 @@ TEST(Cli, SolverFlagAndSceneKeyChooseTheBackend) {
     const nlohmann::json summary = nlohmann::json::parse(ReadText(out / "summary.json"));
     EXPECT_EQ(nlohmann::json::parse(Lines(o.out).back()), summary);
     EXPECT_EQ(summary.at("reached"), true) << flags;
-    EXPECT_GE(summary.at("solver_fallbacks").get<int>(), 0);
     EXPECT_LE(summary.at("solver_fallbacks").get<int>(), summary.at("solves").get<int>());
     const std::string solver = summary.at("solver");
     EXPECT_THAT(o.err, HasSubstr("solver " + solver));
@@ -312,22 +311,33 @@ TEST(Cli, BenchTrialsPrintsItsThroughputAsJson) {
 TEST(Cli, BenchTrialsTakesTheSolver) {
   const TempDir dir;
   const std::string scene = WriteShortScene(dir);
-  const Output o = Evacsim("bench trials " + Quote(scene) +
-                           " --starts 1 --jobs 1 --min-distance 2 --solver structured");
-  ASSERT_EQ(o.exit_code, 0) << o.err;
-  const nlohmann::json j = nlohmann::json::parse(Lines(o.out).back());
-  EXPECT_EQ(j.at("solver"), "structured");
-  EXPECT_EQ(j.at("trials"), 3);
-  EXPECT_GE(j.at("solver_fallbacks").get<int>(), 0);
+  const auto bench = [&](const std::string& solver) {
+    const Output o = Evacsim("bench trials " + Quote(scene) +
+                             " --starts 1 --jobs 1 --min-distance 2 --solver " + solver);
+    EXPECT_EQ(o.exit_code, 0) << o.err;
+    const std::vector<std::string> lines = Lines(o.out);
+    return lines.empty() ? nlohmann::json() : nlohmann::json::parse(lines.back(), nullptr, false);
+  };
+  const nlohmann::json structured = bench("structured");
+  EXPECT_EQ(structured.value("solver", ""), "structured");
+  EXPECT_EQ(structured.value("trials", 0), 3);
+  EXPECT_TRUE(structured.contains("solver_fallbacks")) << structured;
+  // Ipopt alone has no solver to fall back on.
+  const nlohmann::json ipopt = bench("ipopt");
+  EXPECT_EQ(ipopt.value("solver", ""), "ipopt");
+  EXPECT_EQ(ipopt.value("solver_fallbacks", -1), 0);
 }
 
 // The bench's JSON figures of one backend.
 void ExpectSolverFigures(const nlohmann::json& f, int solves) {
   for (const char* key : {"median_ms", "p95_ms", "p99_ms", "max_ms", "mean_iterations"}) {
     ASSERT_TRUE(f.contains(key)) << key;
-    EXPECT_GE(f.at(key).get<double>(), 0.0) << key;
   }
+  // Solves take time and iterations, and the percentiles are in order.
+  EXPECT_GT(f.at("median_ms").get<double>(), 0.0);
+  EXPECT_GT(f.at("mean_iterations").get<double>(), 0.0);
   EXPECT_LE(f.at("median_ms").get<double>(), f.at("p95_ms").get<double>());
+  EXPECT_LE(f.at("p95_ms").get<double>(), f.at("p99_ms").get<double>());
   EXPECT_LE(f.at("p99_ms").get<double>(), f.at("max_ms").get<double>());
   int counted = 0;
   for (const auto& [status, n] : f.at("statuses").items()) counted += n.get<int>();
@@ -368,8 +378,13 @@ TEST(Cli, BenchMpcCompareReplaysTheLoopWithBothSolvers) {
   const int compared = j.at("compared").get<int>();
   EXPECT_GT(compared, 0);
   EXPECT_LE(compared, solves);
-  EXPECT_GE(j.at("max_control_diff").get<double>(), 0.0);
-  EXPECT_GE(j.at("max_objective_rel_diff").get<double>(), 0.0);
+  // A disagreement is a solve beyond 1e-3 in the first control or 1e-4 in
+  // the cost: the largest differences say whether there is one.
+  const int disagreements = j.at("disagreements").get<int>();
+  EXPECT_LE(disagreements, compared);
+  EXPECT_EQ(disagreements > 0, j.at("max_control_diff").get<double>() > 1e-3 ||
+                                   j.at("max_objective_rel_diff").get<double>() > 1e-4)
+      << j.dump();
   // The existing figures are all still there.
   for (const char* key : {"seed", "median_ms", "p99_ms", "failures", "fallbacks", "cold_retries",
                           "ellipse_switches", "reached", "cold_median_ms", "cold_failures"}) {

@@ -360,7 +360,7 @@ TEST_F(MapCliSharedData, DepotWritesTheFourFilesInTheIssueFormats) {
   EXPECT_GE(summary.value("coverage", -1.0), 0.9);
   EXPECT_LE(summary.value("coverage", 2.0), 1.0);
   EXPECT_GE(summary.value("components", 0), 1);
-  EXPECT_GE(summary.value("seconds", -1.0), 0.0);
+  EXPECT_GT(summary.value("seconds", 0.0), 0.0);  // the build takes time
   ASSERT_TRUE(summary.contains("turns") && summary["turns"].is_object()) << summary.dump();
   int total = 0;
   for (const auto& [type, count] : summary["turns"].items()) {

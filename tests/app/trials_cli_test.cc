@@ -245,7 +245,7 @@ TEST(TrialsCli, SolverFlagOverridesTheScenesSolver) {
   EXPECT_EQ(header[header.size() - 2], "solver");
   EXPECT_EQ(header.back(), "solver_fallbacks");
   EXPECT_EQ(row[row.size() - 2], "structured");
-  EXPECT_GE(std::stoi(row.back()), 0);
+  EXPECT_THAT(row.back(), ::testing::MatchesRegex("[0-9]+"));  // a count
   const nlohmann::json summary = nlohmann::json::parse(ReadText(out / "summary.json"));
   ASSERT_EQ(summary.size(), 1u);
   EXPECT_EQ(summary[0].at("solver"), "structured");

@@ -255,10 +255,12 @@ TEST(SampleStart, SimpleMapStartsAreValidAndAverageThePapersDistance) {
 
 TEST(TrialSeed, IsDeterministicPerStartAndSceneSeed) {
   const Scene a = Tiny(3), b = Tiny(4);
+  Scene same_seed = OpenArea();  // another scene, with a's seed
+  same_seed.sim.seed = a.sim.seed;
   std::set<std::uint64_t> seeds;
   for (int k = 0; k < 50; ++k) {
-    EXPECT_EQ(TrialSeed(a, k), TrialSeed(a, k));
-    EXPECT_LT(TrialSeed(a, k), std::uint64_t(1) << 63);  // a YAML-safe integer
+    EXPECT_EQ(TrialSeed(same_seed, k), TrialSeed(a, k));  // the seed and the start alone
+    EXPECT_LT(TrialSeed(a, k), std::uint64_t(1) << 63);   // a YAML-safe integer
     seeds.insert(TrialSeed(a, k));
     seeds.insert(TrialSeed(b, k));
   }
@@ -449,7 +451,6 @@ TEST(RunSweep, EveryRowHasItsScenesSolverAndTheStructuredOneIsTheSameOnTwoWorker
     SCOPED_TRACE("trial " + std::to_string(r.trial));
     EXPECT_EQ(r.solver, SolverKind::kStructured);
     EXPECT_TRUE(r.summary.reached);
-    EXPECT_GE(r.summary.solver_fallbacks, 0);
     EXPECT_LE(r.summary.solver_fallbacks, r.summary.solves);
   }
   EXPECT_GT(rows[0].summary.solves, 0);

@@ -327,7 +327,7 @@ double SchurSingularity(const Banded& b) {
 
 TEST(BlockTridiagonalLdltTest, SingularMatricesFailToFactor) {
   std::mt19937 rng(1414);
-  int exact = 0, shifted = 0, through_coupling = 0, skipped = 0;
+  int shifted = 0, through_coupling = 0, skipped = 0;
   auto expect_singular = [&](const Banded& b, double tolerance, const std::string& what) {
     BlockTridiagonalLdlt ldlt(b.sizes);
     Load(b, &ldlt, rng);
@@ -363,7 +363,6 @@ TEST(BlockTridiagonalLdltTest, SingularMatricesFailToFactor) {
       expect_singular(
           z, 1e-13,
           Describe(z, c) + " zero row " + std::to_string(i) + " in block " + std::to_string(k));
-      ++exact;
     }
     // A - lambda I for an eigenvalue lambda: the same block structure.
     {
@@ -395,7 +394,6 @@ TEST(BlockTridiagonalLdltTest, SingularMatricesFailToFactor) {
       }
     }
   }
-  EXPECT_EQ(exact, 60);
   EXPECT_GT(shifted, 45);
   EXPECT_GT(through_coupling, 30);
   EXPECT_LT(skipped, 20);
