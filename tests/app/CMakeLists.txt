@@ -1,4 +1,4 @@
-# The CLI smoke tests run the real evacsim binary (EVACSIM_BINARY).
+# The CLI tests run the real evacsim binary (EVACSIM_BINARY).
 evacsim_test_binary(app_tests integration
   cli_test.cc
   map_cli_test.cc
@@ -7,3 +7,9 @@ add_dependencies(app_tests evacsim)
 target_link_libraries(app_tests PRIVATE
   evacsim_batch evacsim_scene evacsim_sim evacsim_maps evacsim_pictures evacsim_world
   evacsim_common evacsim_guidance)
+
+# All integration: each runs the CLI. Slow: the least of three -j1 runs over
+# 5 s (bench mpc --compare: 12.8 s).
+evacsim_test_labels(app_tests
+  SLOW
+    Cli.BenchMpcCompareReplaysTheLoopWithBothSolvers)
