@@ -98,7 +98,7 @@ void RunMapBench(const std::string& depot, int repeats, int queries, std::uint64
 void AddMapBench(CLI::App* bench) {
   CLI::App* map =
       bench->add_subcommand("map", "Offline-map build of depot and a 54 m maze, and route queries");
-  static std::string depot = "../shared/data/maps/depot.yaml";
+  static std::string depot = "scenes/maps/simple.yaml";  // the real depot is in ../shared/data
   static int repeats = 5, queries = 1000;
   static std::uint64_t map_seed = 1;
   map->add_option("--depot", depot, "depot map YAML")->capture_default_str();
