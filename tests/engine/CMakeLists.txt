@@ -17,10 +17,11 @@ add_subdirectory(world)
 # on a map), the sweeps of trials, and whole scenes on maps made into trial
 # setups. Slow: the least of three -j1 runs over 5 s (maze trial 20.7 s,
 # simple trial 10.9 s, depot scene 9.2 s, the three scenes 8.5 s, depot trial
-# 6.0 s; TrialOnMap*: also once the depot trial is a SharedData suite).
+# 6.0 s).
 evacsim_test_labels(engine_tests
   INTEGRATION
     Trial.GuidesThePersonAcrossTheOpenAreaToTheExit
+    Trial.GuidesTheHumanItIsGiven
     Trial.APersonWhoNeverMovesEndsTheTrialAsStalledAfterStallTime
     Trial.AWalkingPersonIsNeverStalledEvenWithAShortStallTime
     Trial.TheViewpointLiesAlongTheWayAheadWhileThePersonFacesBack
@@ -40,6 +41,6 @@ evacsim_test_labels(engine_tests
   SLOW
     TrialOnMap.MazeSceneGuidedRunReachesTheExitWithoutCollision
     TrialOnMap.SimpleSceneGuidedRunReachesTheExitWithoutCollision
-    TrialOnMap*.DepotGuidedRunReachesTheExitWithoutCollision
+    TrialOnMapSharedData.DepotGuidedRunReachesTheExitWithoutCollision
     SceneMapWorldSharedData.DepotSceneRoutesOverTheOfflineMapWithContext
     WorldScenes.ScenesLoadAndRoute)
