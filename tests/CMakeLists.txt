@@ -17,7 +17,9 @@ cmake_path(ABSOLUTE_PATH EVACSIM_SHARED_DIR BASE_DIRECTORY "${PROJECT_SOURCE_DIR
 # tests are listed when ctest first needs them (PRE_TEST), not at build time.
 # A value-parameterised test is named by its suffix alone (NO_PRETTY_VALUES:
 # "Scene/BadScene.GivesFileLineAndProblem/GoalOutside"), without the bytes of
-# its parameter, which change from build to build.
+# its parameter, which change from build to build. Each test writes its
+# GoogleTest report, with the figures it records (tests/figures.h), to
+# test-results/<Suite>.<Test>.xml in the build folder.
 function(evacsim_test_binary name kind)
   add_executable(${name} ${ARGN})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
@@ -28,7 +30,8 @@ function(evacsim_test_binary name kind)
     EVACSIM_SHARED_DIR="${evacsim_shared_dir}"
     EVACSIM_BINARY="$<TARGET_FILE:evacsim>")
   gtest_discover_tests(${name} TEST_LIST ${name}_TESTS DISCOVERY_MODE PRE_TEST
-                       DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
+                       DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES
+                       XML_OUTPUT_DIR "${PROJECT_BINARY_DIR}/test-results")
   set_property(TARGET ${name} PROPERTY EVACSIM_TEST_KIND ${kind})
 endfunction()
 
