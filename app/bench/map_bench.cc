@@ -74,20 +74,21 @@ MapTiming TimeMap(const guidance::OccupancyGrid& grid, int repeats, int queries,
   return t;
 }
 
-void RunMapBench(const std::string& depot, int repeats, int queries, std::uint64_t seed) {
-  std::fprintf(stderr, "bench map: depot %s, maze seed %llu, %d builds and %d queries each\n",
-               depot.c_str(), static_cast<unsigned long long>(seed), repeats, queries);
-  const MapTiming d = TimeMap(engine::LoadMapServerMap(depot), repeats, queries, seed);
+void RunMapBench(const std::string& file, int repeats, int queries, std::uint64_t seed) {
+  std::fprintf(stderr, "bench map: map %s, maze seed %llu, %d builds and %d queries each\n",
+               file.c_str(), static_cast<unsigned long long>(seed), repeats, queries);
+  const MapTiming d = TimeMap(engine::LoadMapServerMap(file), repeats, queries, seed);
   const MapTiming m = TimeMap(engine::GenerateMaze(seed), repeats, queries, seed);
   std::vector<double> all = d.query_ms;
   all.insert(all.end(), m.query_ms.begin(), m.query_ms.end());
   const nlohmann::ordered_json out = {
       {"bench", "map"},
-      {"depot_s", d.build_s},
+      {"map_file", file},
+      {"map_s", d.build_s},
       {"maze_s", m.build_s},
       {"route_query_ms", engine::Median(all)},
       {"route_query_p99_ms", engine::Percentile(all, 0.99)},
-      {"depot", d.facts},
+      {"map", d.facts},
       {"maze", m.facts},
   };
   std::cout << out.dump() << std::endl;
@@ -97,16 +98,17 @@ void RunMapBench(const std::string& depot, int repeats, int queries, std::uint64
 
 void AddMapBench(CLI::App* bench) {
   CLI::App* map =
-      bench->add_subcommand("map", "Offline-map build of depot and a 54 m maze, and route queries");
-  static std::string depot = "scenes/maps/simple.yaml";  // the real depot is in ../shared/data
+      bench->add_subcommand("map", "Offline-map build of a map and a 54 m maze, and route queries");
+  // The project's own office floor; the real depot is ../shared/data/maps/depot.yaml.
+  static std::string file = "scenes/maps/simple.yaml";
   static int repeats = 5, queries = 1000;
   static std::uint64_t map_seed = 1;
-  map->add_option("--depot", depot, "depot map YAML")->capture_default_str();
+  map->add_option("--map", file, "map_server YAML of the first map")->capture_default_str();
   map->add_option("--repeats", repeats, "Builds per map (median)")->capture_default_str();
   map->add_option("--queries", queries, "Route queries per map")->capture_default_str();
   map->add_option("--seed", map_seed, "Seed of the maze and the query points")
       ->capture_default_str();
-  map->callback([] { RunMapBench(depot, repeats, queries, map_seed); });
+  map->callback([] { RunMapBench(file, repeats, queries, map_seed); });
 }
 
 }  // namespace evacsim::app
