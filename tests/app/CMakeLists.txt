@@ -8,8 +8,8 @@ target_link_libraries(app_tests PRIVATE
   evacsim_batch evacsim_scene evacsim_sim evacsim_maps evacsim_pictures evacsim_world
   evacsim_common evacsim_guidance)
 
-# All integration: each runs the CLI. Slow: the least of three -j1 runs over
-# 5 s (bench mpc --compare: 12.8 s).
+# All integration: each runs the CLI. Slow: over 5 s in a -j1 run on the
+# quiet machine (bench mpc --compare: 15.0 s).
 evacsim_test_labels(app_tests
   SLOW
     Cli.BenchMpcCompareReplaysTheLoopWithBothSolvers)

@@ -15,9 +15,9 @@ add_subdirectory(world)
 
 # Unit tests but for the trials (the guided closed loop, and the hand-off walk
 # on a map), the sweeps of trials, and whole scenes on maps made into trial
-# setups. Slow: the least of three -j1 runs over 5 s (maze trial 20.7 s,
-# simple trial 10.9 s, depot scene 9.2 s, the three scenes 8.5 s, depot trial
-# 6.0 s).
+# setups. Slow: over 5 s in a -j1 run on the quiet machine, and again alone
+# (maze trial 15.5 s, the three scenes 7.6 s, simple trial 7.0 s, depot scene
+# 5.8 s; the depot trial takes 3.9 s).
 evacsim_test_labels(engine_tests
   INTEGRATION
     Trial.GuidesThePersonAcrossTheOpenAreaToTheExit
@@ -41,6 +41,5 @@ evacsim_test_labels(engine_tests
   SLOW
     TrialOnMap.MazeSceneGuidedRunReachesTheExitWithoutCollision
     TrialOnMap.SimpleSceneGuidedRunReachesTheExitWithoutCollision
-    TrialOnMapSharedData.DepotGuidedRunReachesTheExitWithoutCollision
     SceneMapWorldSharedData.DepotSceneRoutesOverTheOfflineMapWithContext
     WorldScenes.ScenesLoadAndRoute)

@@ -7,8 +7,8 @@ add_subdirectory(nmpc)
 add_subdirectory(solvers)
 
 # Unit tests but for the closed loop of a guide and a human along a corridor.
-# Slow: the least of three -j1 runs over 5 s (240 problems solved by both
-# backends: 17.6 s).
+# Slow: over 5 s in a -j1 run on the quiet machine (240 problems solved by
+# both backends: 12.2 s).
 evacsim_test_labels(guidance_tests
   INTEGRATION
     GuideTest.LeadsTheHumanTheWholeWayAlongALongCorridor
