@@ -5,20 +5,16 @@
 #include <stdexcept>
 #include <string>
 
+#include "engine/common/check_parameter.h"
+
 namespace evacsim::engine {
 
 void ConeHumanParams::Validate() const {
-  auto check = [](const char* name, double v, bool ok) {
-    if (!std::isfinite(v) || !ok) {
-      throw std::invalid_argument(std::string("human.") + name + " is invalid (got " +
-                                  std::to_string(v) + ")");
-    }
-  };
-  check("fov_deg", fov_deg, fov_deg > 0.0 && fov_deg <= 360.0);
-  check("range", range_m, range_m > 0.0);
-  check("speed", speed_mps, speed_mps >= 0.0);
-  check("stop_distance", stop_distance_m, stop_distance_m >= 0.0);
-  check("scan_rate", scan_rate_rps, scan_rate_rps >= 0.0);
+  CheckParameter("human.fov_deg", fov_deg, fov_deg > 0.0 && fov_deg <= 360.0);
+  CheckParameter("human.range", range_m, range_m > 0.0);
+  CheckParameter("human.speed", speed_mps, speed_mps >= 0.0);
+  CheckParameter("human.stop_distance", stop_distance_m, stop_distance_m >= 0.0);
+  CheckParameter("human.scan_rate", scan_rate_rps, scan_rate_rps >= 0.0);
 }
 
 ConeHuman::ConeHuman(const ConeHumanParams& params, const Pose2& start, const World& world)

@@ -4,19 +4,15 @@
 #include <stdexcept>
 #include <string>
 
+#include "engine/common/check_parameter.h"
+
 namespace evacsim::engine {
 
 void HandoffFollowerParams::Validate() const {
-  auto check = [](const char* name, double v, bool ok) {
-    if (!std::isfinite(v) || !ok) {
-      throw std::invalid_argument(std::string("hand-off ") + name + " is invalid (got " +
-                                  std::to_string(v) + ")");
-    }
-  };
-  check("speed", speed_mps, speed_mps > 0.0);
-  check("noise_sigma", noise_sigma_m, noise_sigma_m >= 0.0);
-  check("checkpoint_spacing", checkpoint_spacing_m, checkpoint_spacing_m > 0.0);
-  check("checkpoint_radius", checkpoint_radius_m, checkpoint_radius_m > 0.0);
+  CheckParameter("hand-off speed", speed_mps, speed_mps > 0.0);
+  CheckParameter("hand-off noise_sigma", noise_sigma_m, noise_sigma_m >= 0.0);
+  CheckParameter("hand-off checkpoint_spacing", checkpoint_spacing_m, checkpoint_spacing_m > 0.0);
+  CheckParameter("hand-off checkpoint_radius", checkpoint_radius_m, checkpoint_radius_m > 0.0);
 }
 
 namespace {

@@ -4,19 +4,15 @@
 #include <stdexcept>
 #include <string>
 
+#include "engine/common/check_parameter.h"
+
 namespace evacsim::engine {
 
 void HandoffConfig::Validate() const {
   HandoffFollowerParams::Validate();
-  auto check = [](const char* name, double v, bool ok) {
-    if (!std::isfinite(v) || !ok) {
-      throw std::invalid_argument(std::string("hand-off ") + name + " is invalid (got " +
-                                  std::to_string(v) + ")");
-    }
-  };
-  check("dt", dt_s, dt_s > 0.0);
-  check("max_time", max_time_s, max_time_s > 0.0);
-  check("exit_radius", exit_radius_m, exit_radius_m > 0.0);
+  CheckParameter("hand-off dt", dt_s, dt_s > 0.0);
+  CheckParameter("hand-off max_time", max_time_s, max_time_s > 0.0);
+  CheckParameter("hand-off exit_radius", exit_radius_m, exit_radius_m > 0.0);
 }
 
 TrialResult RunHandoffTrial(const World& world, const std::vector<Eigen::Vector2d>& path,

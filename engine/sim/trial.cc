@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "engine/common/check_parameter.h"
+
 namespace evacsim::engine {
 
 using guidance::unicycle::State;
@@ -14,20 +16,14 @@ using guidance::unicycle::State;
 void TrialConfig::Validate() const {
   nmpc.Validate();
   human.Validate();
-  auto check = [](const char* name, double v, bool ok) {
-    if (!std::isfinite(v) || !ok) {
-      throw std::invalid_argument(std::string(name) + " is invalid (got " + std::to_string(v) +
-                                  ")");
-    }
-  };
-  check("guidance.lookahead", lookahead_m, lookahead_m > 0.0);
-  check("guidance.viewpoint_margin", viewpoint_margin_m, viewpoint_margin_m >= 0.0);
-  check("guidance.context_sum", context_sum, context_sum >= 0.0);
-  check("sim.dt", dt_s, dt_s > 0.0);
-  check("sim.max_time", max_time_s, max_time_s > 0.0);
-  check("exit_radius", exit_radius_m, exit_radius_m > 0.0);
-  check("sim.stall_time", stall_time_s, stall_time_s >= 0.0);
-  check("stall_radius", stall_radius_m, stall_radius_m > 0.0);
+  CheckParameter("guidance.lookahead", lookahead_m, lookahead_m > 0.0);
+  CheckParameter("guidance.viewpoint_margin", viewpoint_margin_m, viewpoint_margin_m >= 0.0);
+  CheckParameter("guidance.context_sum", context_sum, context_sum >= 0.0);
+  CheckParameter("sim.dt", dt_s, dt_s > 0.0);
+  CheckParameter("sim.max_time", max_time_s, max_time_s > 0.0);
+  CheckParameter("exit_radius", exit_radius_m, exit_radius_m > 0.0);
+  CheckParameter("sim.stall_time", stall_time_s, stall_time_s >= 0.0);
+  CheckParameter("stall_radius", stall_radius_m, stall_radius_m > 0.0);
   if (!human_start.position.allFinite() || !std::isfinite(human_start.yaw)) {
     throw std::invalid_argument("start.human is not finite");
   }
