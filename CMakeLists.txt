@@ -23,6 +23,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+find_package(assimp 5 REQUIRED)  # mesh files of any format, for the 3D world
 
 # Our own code is warning-free; third-party headers are included as SYSTEM.
 set(EVACSIM_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)

@@ -47,7 +47,7 @@ void ConeHuman::Step(const Eigen::Vector2d& agent, double dt) {
   if (dist <= params_.stop_distance_m) return;
   const double step_len = std::min(params_.speed_mps * dt, dist - params_.stop_distance_m);
   const Eigen::Vector2d next = pose_.position + d / dist * step_len;
-  if (world_.IsFree(next)) pose_.position = next;
+  pose_.position = world_.Walk(pose_.position, next);
 }
 
 }  // namespace evacsim::engine

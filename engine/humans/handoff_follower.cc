@@ -71,8 +71,8 @@ void HandoffFollower::Step(const Eigen::Vector2d& /*uav*/, double dt) {
   // Both noise draws are made every step, so the stream does not depend on
   // which steps were blocked.
   const Eigen::Vector2d jitter(noise_(rng_), noise_(rng_));
-  if (world_.IsFree(pose_.position + step)) pose_.position += step;
-  if (world_.IsFree(pose_.position + jitter)) pose_.position += jitter;
+  pose_.position = world_.Walk(pose_.position, pose_.position + step);
+  pose_.position = world_.Walk(pose_.position, pose_.position + jitter);
 }
 
 }  // namespace evacsim::engine

@@ -47,9 +47,9 @@ Eigen::Vector2d RejoinPoint(const World& world, const std::vector<Eigen::Vector2
     if (d.norm() < 1e-6) return *it;
     const Eigen::Vector2d side = Eigen::Vector2d(-d.y(), d.x()).normalized() * kMargin;
     auto clear = [&](const Eigen::Vector2d& q) {
-      return !world.IsFree(q) || world.LineOfSight(*it, q);  // a wall beside is no test
+      return !world.IsFree(q) || world.UavSeesPerson(*it, q);  // a wall beside is no test
     };
-    if (world.LineOfSight(*it, human) && clear(human + side) && clear(human - side)) {
+    if (world.UavSeesPerson(*it, human) && clear(human + side) && clear(human - side)) {
       return *it;
     }
   }
@@ -141,7 +141,7 @@ TrialResult RunTrial(const World& world, const guidance::Route& route, const Tri
     TrialStep step;
     step.t = i * config.dt_s;
     // 1. Observe: the UAV sees the human with a clear line of sight.
-    step.uav_sees_human = world.LineOfSight(uav.head<2>(), human.pose().position);
+    step.uav_sees_human = world.UavSeesPerson(uav.head<2>(), human.pose().position);
     if (step.uav_sees_human) {
       last_seen = human.pose();
       trail.push_back(uav.head<2>());

@@ -1,7 +1,13 @@
 # The worlds a trial runs in: the World interface, ellipse unions, grid maps,
-# and the geodesic distance on a grid.
+# the geodesic distance on a grid, and the 3D world of a building mesh.
 evacsim_library(evacsim_world engine/world
+  building_extent.cc
   ellipse_world.cc
   geodesic.cc
-  grid_world.cc)
+  furniture_placement.cc
+  grid_world.cc
+  mesh_file_check.cc
+  mesh_loader.cc
+  up_axis.cc)
 target_link_libraries(evacsim_world PUBLIC evacsim_guidance_mapping)
+target_link_libraries(evacsim_world PRIVATE assimp::assimp nlohmann_json::nlohmann_json)
