@@ -8,6 +8,7 @@
 #include <string>
 
 #include "app/commands.h"
+#include "app/scene_options.h"
 #include "app/solver_option.h"
 #include "engine/common/atomic_file.h"
 #include "engine/pictures/canvas.h"
@@ -28,6 +29,7 @@ struct RunOptions {
   std::string out = "out";
   std::uint64_t seed = 0;
   std::string method;
+  std::string messiness;
   std::optional<engine::SolverKind> solver;  // default: the scene's
   std::string video;
   engine::VideoOptions video_options;
@@ -43,9 +45,12 @@ std::string Percent(const std::optional<double>& v) {
 }
 
 void Run(const RunOptions& options) {
+  engine::SceneOptions scene_options;
+  if (options.seed_option->count() > 0) scene_options.seed = options.seed;
+  scene_options.messiness = MessinessOption(options.messiness);
   engine::WorldModel model;
-  engine::Scene scene = engine::LoadScene(options.scene, &model);
-  if (options.seed_option->count() > 0) scene.sim.seed = options.seed;
+  engine::Scene scene = engine::LoadScene(options.scene, &model, scene_options);
+  PrintWarnings(model);
   if (options.method_option->count() > 0 &&
       !engine::ParseGuidanceMethod(options.method, &scene.guidance.method)) {
     throw std::runtime_error("--method must be context, no-context or hand-off");
@@ -73,6 +78,11 @@ void Run(const RunOptions& options) {
   json["method"] = engine::ToString(scene.guidance.method);
   json["solver"] = engine::ToString(scene.guidance.solver);
   json["seed"] = scene.sim.seed;
+  if (scene.world.kind == engine::WorldKind::kMesh) {
+    json["messiness"] = engine::ToString(scene.messiness);
+    json["furniture"] = model.furniture.size();
+    json["blocked_pathways"] = model.blocked_pathways;
+  }
   json.update(engine::ToJson(summary));
 
   // Everything is drawn before the first file is written.
@@ -116,6 +126,7 @@ void AddRunCommand(CLI::App& app) {
   options->method_option = run->add_option("--method", options->method,
                                            "Guidance method (default: the scene's guidance.method)")
                                ->check(CLI::IsMember({"context", "no-context", "hand-off"}));
+  AddMessinessOption(run, &options->messiness);
   AddSolverOption(run, &options->solver,
                   "NMPC backend, ipopt or structured (default: the scene's guidance.solver)");
   run->add_option("--video", options->video, "Also write a top-down video (H.264 in MP4)");

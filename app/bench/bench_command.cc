@@ -10,12 +10,13 @@ void AddBenchCommand(CLI::App& app) {
   bench->require_subcommand(0, 1);
   bench->callback([bench] {
     if (bench->get_subcommands().empty()) {
-      throw CLI::ValidationError("bench needs a benchmark: mpc, map or trials");
+      throw CLI::ValidationError("bench needs a benchmark: mpc, map, trials or world");
     }
   });
   AddMpcBench(bench);
   AddMapBench(bench);
   AddTrialsBench(bench);
+  AddWorldBench(bench);
 }
 
 }  // namespace evacsim::app

@@ -2,6 +2,10 @@
 // exit and every parameter of the guide, the human and the simulation.
 //
 //   world:    {ellipses: [{center: [x, y], axes: [a, b], angle_deg: 0}, ...]}
+//             or {map: PATH} or {mesh: {file, up, units_to_meters, cell, height_band,
+//             bounds}, furniture: {count, zones, pathways, clear_width, blocks}}
+//   messiness: zero|medium|high     (mesh worlds with furniture)
+//   uav:      {height, radius}
 //   goal:     [x, y]
 //   start:    {human: [x, y, yaw], uav: [x, y, yaw]}      (yaw in radians)
 //   guidance: {method: context|no-context|hand-off, viewpoint: ahead|heading,
@@ -9,10 +13,10 @@
 //              personal_space, personal_space_weight,
 //              lookahead, beta, c, gamma, steps, horizon, v_max, omega_max,
 //              a_max, alpha_max, context_sum}
-//   human:    {model: cone, fov_deg, range, speed, stop_distance, scan_rate}
+//   human:    {model: cone, fov_deg, range, speed, stop_distance, scan_rate, eye_height}
 //   sim:      {dt, max_time, stall_time, seed}
 //
-// Only world, goal and start are required; every parameter defaults to
+// Only world, goal and start are required (only world, for SceneOptions::world_only); every parameter defaults to
 // guidance::NmpcParams, ConeHumanParams and TrialConfig. An unknown key, a
 // wrong type, a value out of range, a start or goal outside the free space and
 // an unreachable goal are errors: LoadScene throws SceneError with a one-line
@@ -22,6 +26,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -31,6 +36,8 @@
 #include "engine/sim/solver_kind.h"
 #include "engine/sim/trial.h"
 #include "engine/sim/trial_setup.h"
+#include "engine/world/furniture_placement.h"
+#include "engine/world/up_axis.h"
 #include "guidance/nmpc/nmpc_params.h"
 
 namespace evacsim::engine {
@@ -48,15 +55,37 @@ struct EllipseSpec {
   int line = 0;  // 1-based line in the scene file, 0 if not from a file
 };
 
-// The world's source: a union of ellipses, or a ROS map_server grid map
-// (`map: PATH`, relative to the scene). Meshes (`mesh:`) come later.
-enum class WorldKind { kEllipses, kMap };
+// The world's source: a union of ellipses, a ROS map_server grid map
+// (`map: PATH`, relative to the scene), or a building mesh (`mesh:`).
+enum class WorldKind { kEllipses, kMap, kMesh };
+
+// A building mesh, flattened for the planner (DESIGN.md, "The 3D world").
+struct SceneMesh {
+  std::string file;  // as written, relative to the scene
+  int line = 0;
+  double units_to_meters = 1.0;  // times the file's own units
+  std::optional<Axis> up;        // the up axis as written in the file; wins over its declaration
+  double cell_m = 0.1;           // the flattened map's cell
+  double band_low_m = 0.1;       // obstacles lie between these heights above the local floor
+  std::optional<double> band_high_m;  // unset: uav.height + uav.radius
+  std::optional<Eigen::AlignedBox2d> bounds;  // unset: the building's extent
+};
 
 struct SceneWorld {
   WorldKind kind = WorldKind::kEllipses;
   std::vector<EllipseSpec> ellipses;  // kEllipses: free space is their union
   std::string map;                    // kMap: the map YAML as written
   int map_line = 0;
+  SceneMesh mesh;                     // kMesh
+  FurnitureLayout furniture;          // kMesh: where messiness places furniture
+  int furniture_line = 0;             // 0: the scene has no furniture block
+};
+
+// The UAV in a 3D world: a sphere at a fixed flight height. The radius also
+// inflates the offline map's obstacles in every world.
+struct SceneUav {
+  double height_m = 1.8;  // above the floor; with the radius, under a 2.1 m door's lintel
+  double radius_m = 0.25;
 };
 
 enum class HumanModel { kCone };
@@ -75,6 +104,7 @@ struct SceneGuidance {
 struct SceneHuman {
   HumanModel model = HumanModel::kCone;
   ConeHumanParams cone;
+  double eye_height_m = 1.6;  // 3D worlds: sight starts here above the floor
 };
 
 struct SceneSim {
@@ -95,6 +125,10 @@ struct Scene {
   std::string file;                // as given to LoadScene; names the scene in messages
   std::filesystem::path base_dir;  // relative paths in the scene resolve against it
   SceneWorld world;
+  Messiness messiness = Messiness::kZero;
+  int messiness_line = 0;
+  SceneUav uav;
+  bool world_only = false;  // read with SceneOptions::world_only: no goal, start or trial
   Eigen::Vector2d goal = Eigen::Vector2d::Zero();  // the exit
   Pose2 human_start;
   Pose2 uav_start;  // the UAV starts at rest
@@ -109,12 +143,22 @@ struct Scene {
 
 struct WorldModel;
 
+// What the command line changes in a scene before its world is built.
+struct SceneOptions {
+  std::optional<Messiness> messiness;  // wins over the scene's
+  std::optional<std::uint64_t> seed;   // wins over sim.seed (the furniture is drawn from it)
+  // Only the world is needed (evacsim map): goal and start may be absent, and
+  // the trial checks are not made.
+  bool world_only = false;
+};
+
 // Reads, parses and validates a scene, including MakeTrialSetup's checks.
 // The world built for those checks goes to *model if given, so that a caller
 // need not build the offline map (about a second) again. Throws SceneError.
-Scene LoadScene(const std::filesystem::path& file, WorldModel* model = nullptr);
+Scene LoadScene(const std::filesystem::path& file, WorldModel* model = nullptr,
+                const SceneOptions& options = {});
 // The same from YAML text; `file` names it in messages and sets base_dir.
 Scene ParseScene(const std::string& yaml, const std::filesystem::path& file,
-                 WorldModel* model = nullptr);
+                 WorldModel* model = nullptr, const SceneOptions& options = {});
 
 }  // namespace evacsim::engine

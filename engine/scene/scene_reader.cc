@@ -2,6 +2,7 @@
 
 #include "engine/common/read_file.h"
 #include "engine/common/yaml_reader.h"
+#include "engine/scene/mesh_scene_reader.h"
 #include "engine/scene/scene.h"
 #include "engine/scene/trial_builder.h"
 
@@ -26,14 +27,27 @@ namespace {
 constexpr double kMaxSteps = 1e7;
 
 void ReadWorld(const YamlReader& r, const Field& world_field, SceneWorld* world) {
-  r.CheckMap(world_field, "world", {"ellipses", "map", "mesh"});
+  r.CheckMap(world_field, "world", {"ellipses", "map", "mesh", "furniture"});
+  const int sources = (YamlReader::Get(world_field, "ellipses") ? 1 : 0) +
+                      (YamlReader::Get(world_field, "map") ? 1 : 0) +
+                      (YamlReader::Get(world_field, "mesh") ? 1 : 0);
+  if (sources > 1) {
+    r.Fail(world_field.line, "'world' takes one of 'ellipses', 'map' and 'mesh', not several");
+  }
+  const Field furniture = YamlReader::Get(world_field, "furniture");
+  if (furniture && !YamlReader::Get(world_field, "mesh")) {
+    r.Fail(furniture.line, "'world.furniture' needs a 'world.mesh'");
+  }
   if (const Field f = YamlReader::Get(world_field, "mesh")) {
-    r.Fail(f.line, "'world.mesh' is not supported yet; use 'world.map' or 'world.ellipses'");
+    world->kind = WorldKind::kMesh;
+    ReadSceneMesh(r, f, &world->mesh);
+    if (furniture) {
+      ReadFurnitureLayout(r, furniture, &world->furniture);
+      world->furniture_line = furniture.line;
+    }
+    return;
   }
   if (const Field f = YamlReader::Get(world_field, "map")) {
-    if (YamlReader::Get(world_field, "ellipses")) {
-      r.Fail(f.line, "'world' takes either 'map' or 'ellipses', not both");
-    }
     if (!f.node.IsScalar() || f.node.Scalar().empty()) {
       r.Fail(f.line, "'world.map' must be the path of a map_server YAML");
     }
@@ -137,7 +151,8 @@ void ReadGuidance(const YamlReader& r, const Field& map, SceneGuidance* g) {
 }
 
 void ReadHuman(const YamlReader& r, const Field& map, SceneHuman* h) {
-  r.CheckMap(map, "human", {"model", "fov_deg", "range", "speed", "stop_distance", "scan_rate"});
+  r.CheckMap(map, "human",
+             {"model", "fov_deg", "range", "speed", "stop_distance", "scan_rate", "eye_height"});
   if (const Field f = YamlReader::Get(map, "model")) {
     const std::string text = r.String(f, "human.model");
     if (text == "vision" || text == "keys") {
@@ -159,6 +174,29 @@ void ReadHuman(const YamlReader& r, const Field& map, SceneHuman* h) {
   if (const Field f = YamlReader::Get(map, "scan_rate")) {
     c.scan_rate_rps = r.NonNegative(f, "human.scan_rate");
   }
+  if (const Field f = YamlReader::Get(map, "eye_height")) {
+    h->eye_height_m = r.Number(f, "human.eye_height", "in (0, 3)",
+                               [](double v) { return v > 0.0 && v < 3.0; });
+  }
+}
+
+void ReadUav(const YamlReader& r, const Field& map, SceneUav* uav) {
+  r.CheckMap(map, "uav", {"height", "radius"});
+  if (const Field f = YamlReader::Get(map, "height")) {
+    uav->height_m = r.Number(f, "uav.height", "in (0, 100)",
+                             [](double v) { return v > 0.0 && v < 100.0; });
+  }
+  if (const Field f = YamlReader::Get(map, "radius")) {
+    uav->radius_m = r.Number(f, "uav.radius", "in (0, 5)", [](double v) { return v > 0.0 && v < 5.0; });
+  }
+}
+
+void ReadMessiness(const YamlReader& r, const Field& f, Scene* scene) {
+  const std::string text = r.String(f, "messiness");
+  if (!ParseMessiness(text, &scene->messiness)) {
+    r.Fail(f.line, "'messiness' must be zero, medium or high (got '" + text.substr(0, 20) + "')");
+  }
+  scene->messiness_line = f.line;
 }
 
 void ReadSim(const YamlReader& r, const Field& map, SceneSim* s) {
@@ -179,8 +217,17 @@ void ReadSim(const YamlReader& r, const Field& map, SceneSim* s) {
 void ReadScene(const YamlReader& r, const YAML::Node& root_node, Scene* scene) {
   if (root_node.IsNull()) r.Fail(0, "the scene is empty (expected world, goal and start)");
   const Field root{root_node, 0, true};  // a missing top-level key has no line
-  r.CheckMap(root, "", {"world", "goal", "start", "guidance", "human", "sim"});
+  r.CheckMap(root, "",
+             {"world", "goal", "start", "guidance", "human", "sim", "uav", "messiness"});
   ReadWorld(r, r.Required(root, "world", ""), &scene->world);
+  if (const Field f = YamlReader::Get(root, "messiness")) ReadMessiness(r, f, scene);
+  if (const Field f = YamlReader::Get(root, "uav")) ReadUav(r, f, &scene->uav);
+  if (const Field f = YamlReader::Get(root, "guidance")) ReadGuidance(r, f, &scene->guidance);
+  if (const Field f = YamlReader::Get(root, "human")) ReadHuman(r, f, &scene->human);
+  if (const Field f = YamlReader::Get(root, "sim")) ReadSim(r, f, &scene->sim);
+  if (scene->world_only && !YamlReader::Get(root, "goal") && !YamlReader::Get(root, "start")) {
+    return;
+  }
   const Field goal = r.Required(root, "goal", "");
   scene->goal = r.Vector(goal, "goal", 2, "[x, y]");
   scene->lines.goal = goal.line;
@@ -192,16 +239,16 @@ void ReadScene(const YamlReader& r, const YAML::Node& root_node, Scene* scene) {
   scene->uav_start = ReadPose(r, uav, "start.uav");
   scene->lines.human_start = human.line;
   scene->lines.uav_start = uav.line;
-  if (const Field f = YamlReader::Get(root, "guidance")) ReadGuidance(r, f, &scene->guidance);
-  if (const Field f = YamlReader::Get(root, "human")) ReadHuman(r, f, &scene->human);
-  if (const Field f = YamlReader::Get(root, "sim")) ReadSim(r, f, &scene->sim);
+  scene->world_only = false;  // a whole scene, checked as one
 }
 
 }  // namespace
 
-Scene ParseScene(const std::string& yaml, const fs::path& file, WorldModel* model) {
+Scene ParseScene(const std::string& yaml, const fs::path& file, WorldModel* model,
+                 const SceneOptions& options) {
   Scene scene;
   scene.file = file.string();
+  scene.world_only = options.world_only;
   const fs::path dir = file.parent_path();
   std::error_code ec;
   scene.base_dir = fs::absolute(dir.empty() ? fs::path(".") : dir, ec).lexically_normal();
@@ -214,20 +261,26 @@ Scene ParseScene(const std::string& yaml, const fs::path& file, WorldModel* mode
   } catch (const YAML::Exception& e) {  // not expected: the reader checks before converting
     reader.Fail(e.mark.is_null() ? 0 : e.mark.line + 1, e.msg);
   }
+  if (options.messiness) scene.messiness = *options.messiness;
+  if (options.seed) scene.sim.seed = *options.seed;
+  if (scene.messiness != Messiness::kZero && scene.world.furniture_line == 0) {
+    reader.Fail(scene.messiness_line, std::string("messiness ") + ToString(scene.messiness) +
+                                          " needs a 'world.furniture' block in a mesh world");
+  }
   WorldModel built = BuildWorldModel(scene);
-  MakeTrialSetup(scene, built);  // the world-dependent checks
+  if (!scene.world_only) MakeTrialSetup(scene, built);  // the world-dependent checks
   if (model) *model = std::move(built);
   return scene;
 }
 
-Scene LoadScene(const fs::path& file, WorldModel* model) {
+Scene LoadScene(const fs::path& file, WorldModel* model, const SceneOptions& options) {
   std::string text;
   try {
     text = ReadFile(file, "scene");
   } catch (const FileError& e) {
     throw SceneError(e.what());
   }
-  return ParseScene(text, file, model);
+  return ParseScene(text, file, model, options);
 }
 
 }  // namespace evacsim::engine

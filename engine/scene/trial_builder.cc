@@ -9,6 +9,7 @@
 
 #include "engine/common/pose2.h"
 #include "engine/maps/map_server.h"
+#include "engine/scene/mesh_world_builder.h"
 #include "engine/world/ellipse_world.h"
 #include "engine/world/geodesic.h"
 #include "engine/world/grid_world.h"
@@ -62,11 +63,14 @@ guidance::OccupancyGrid RasterizeEllipses(const EllipseWorld& world, double reso
 WorldModel BuildWorldModel(const Scene& scene) {
   const Fail fail = SceneFail(scene);
   WorldModel model;
+  if (scene.world.kind == WorldKind::kMesh) return BuildMeshWorldModel(scene);
   if (scene.world.kind == WorldKind::kMap) {
     std::shared_ptr<guidance::OfflineMap> map;
+    guidance::OfflineMapParams params;
+    params.uav_radius_m = scene.uav.radius_m;
     try {
       map = std::make_shared<guidance::OfflineMap>(LoadMapServerMap(scene.Resolve(scene.world.map)),
-                                                   guidance::OfflineMapParams{});
+                                                   params);
     } catch (const std::exception& e) {  // MapError names the map file
       throw fail(scene.world.map_line, "world.map: " + std::string(e.what()));
     }

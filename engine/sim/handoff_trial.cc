@@ -28,6 +28,7 @@ TrialResult RunHandoffTrial(const World& world, const std::vector<Eigen::Vector2
     TrialStep s;
     s.t = i * config.dt_s;
     s.human = human.pose();
+    s.human_z = world.FloorHeight(s.human.position);
     s.leg = human.checkpoint();
     result.steps.push_back(s);
     if ((human.pose().position - exit).norm() <= config.exit_radius_m) {

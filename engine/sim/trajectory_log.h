@@ -11,10 +11,11 @@ namespace evacsim::engine {
 // The header row, without the newline.
 extern const char* const kTrajectoryCsvHeader;
 
-// A header row, then one row per step: t, human_x, human_y, human_yaw, uav_x,
-// uav_y, uav_theta, uav_v, uav_omega, visible, goal_index, solve_status,
+// A header row, then one row per step: t, human_x, human_y, human_z,
+// human_yaw, uav_x, uav_y, uav_z, uav_theta, uav_v, uav_omega, visible, goal_index, solve_status,
 // solve_ms, iterations. The poses are those at the end of the step, so t is
-// step.t + dt: the last row's t is the trial's tmt_s. visible is 1 when the
+// step.t + dt: the last row's t is the trial's tmt_s. The heights are the
+// floor under the person and the UAV's flight height (0 in a 2D world). visible is 1 when the
 // human saw the UAV in the step, goal_index is the route leg, solve_status is
 // guidance::ToString of the step's solve.
 std::string FormatTrajectoryCsv(const std::vector<TrialStep>& steps, double dt_s);

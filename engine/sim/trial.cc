@@ -175,6 +175,8 @@ TrialResult RunTrial(const World& world, const guidance::Route& route, const Tri
     // 5. Metrics.
     step.human = human.pose();
     step.uav = uav;
+    step.human_z = world.FloorHeight(step.human.position);
+    step.uav_z = world.UavHeight();
     step.visible = human.saw_agent();
     step.collision = world.UavCollides(uav.head<2>());
     visible_steps += step.visible ? 1 : 0;

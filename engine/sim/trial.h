@@ -65,6 +65,8 @@ struct TrialStep {
   double t = 0.0;
   Pose2 human;
   guidance::unicycle::State uav = guidance::unicycle::State::Zero();
+  double human_z = 0.0;  // the floor under the person (World::FloorHeight)
+  double uav_z = 0.0;    // World::UavHeight
   bool visible = false;  // the human sees the UAV (attention)
   bool uav_sees_human = false;
   int leg = 0;  // route leg, i.e. the sequential goal index

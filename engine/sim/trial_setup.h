@@ -9,6 +9,7 @@
 
 #include "engine/sim/handoff_trial.h"
 #include "engine/sim/trial.h"
+#include "engine/world/triangle_mesh.h"
 #include "engine/world/world.h"
 #include "guidance/mapping/ellipse.h"
 #include "guidance/mapping/occupancy_grid.h"
@@ -36,6 +37,13 @@ struct WorldModel {
   // map itself, or the ellipses rasterised at 5 cm.
   std::shared_ptr<const guidance::OccupancyGrid> grid;
   std::vector<guidance::Ellipse> ellipses;  // the free-space ellipses, either kind
+  // Mesh worlds: the building (z up, metres), its furniture, the pathways
+  // that high messiness closed, and what loading warned about (one line each,
+  // naming the file; the caller prints them).
+  std::shared_ptr<const TriangleMesh> mesh;
+  std::vector<FurnitureBox> furniture;
+  std::vector<int> blocked_pathways;
+  std::vector<std::string> warnings;
 };
 
 // What a trial takes: its world, route, configuration and method.

@@ -23,6 +23,8 @@ TEST(TrajectoryCsv, HeaderThenOneRowPerStepAtTheEndOfTheStep) {
   steps[1].human.position = {1.25, -2.5};
   steps[1].human.yaw = 0.5;
   steps[1].uav << 3.0, 4.0, -1.0, 1.5, 0.25;
+  steps[1].human_z = 0.03;
+  steps[1].uav_z = 1.8;
   steps[1].visible = true;
   steps[1].leg = 2;
   steps[1].status = guidance::SolveStatus::kMaxIterations;
@@ -31,25 +33,27 @@ TEST(TrajectoryCsv, HeaderThenOneRowPerStepAtTheEndOfTheStep) {
   const std::vector<std::string> lines = Split(FormatTrajectoryCsv(steps, 0.1), '\n');
   ASSERT_EQ(lines.size(), 3u);
   EXPECT_EQ(lines[0],
-            "t,human_x,human_y,human_yaw,uav_x,uav_y,uav_theta,uav_v,uav_omega,visible,goal_index,"
-            "solve_status,solve_ms,iterations");
+            "t,human_x,human_y,human_z,human_yaw,uav_x,uav_y,uav_z,uav_theta,uav_v,uav_omega,"
+            "visible,goal_index,solve_status,solve_ms,iterations");
   const std::vector<std::string> row = Split(lines[2], ',');
-  ASSERT_EQ(row.size(), 14u);
+  ASSERT_EQ(row.size(), 16u);
   EXPECT_EQ(row[0], "0.200");  // the poses are those after the step
   EXPECT_EQ(std::stod(row[1]), 1.25);
   EXPECT_EQ(std::stod(row[2]), -2.5);
-  EXPECT_EQ(std::stod(row[3]), 0.5);
-  EXPECT_EQ(std::stod(row[4]), 3.0);
-  EXPECT_EQ(std::stod(row[5]), 4.0);
-  EXPECT_EQ(std::stod(row[6]), -1.0);
-  EXPECT_EQ(std::stod(row[7]), 1.5);
-  EXPECT_EQ(std::stod(row[8]), 0.25);
-  EXPECT_EQ(row[9], "1");
-  EXPECT_EQ(row[10], "2");
-  EXPECT_EQ(row[11], "max_iterations");
-  EXPECT_EQ(std::stod(row[12]), 12.5);
-  EXPECT_EQ(row[13], "150");
-  EXPECT_EQ(Split(lines[1], ',')[9], "0");
+  EXPECT_EQ(std::stod(row[3]), 0.03);
+  EXPECT_EQ(std::stod(row[4]), 0.5);
+  EXPECT_EQ(std::stod(row[5]), 3.0);
+  EXPECT_EQ(std::stod(row[6]), 4.0);
+  EXPECT_EQ(std::stod(row[7]), 1.8);
+  EXPECT_EQ(std::stod(row[8]), -1.0);
+  EXPECT_EQ(std::stod(row[9]), 1.5);
+  EXPECT_EQ(std::stod(row[10]), 0.25);
+  EXPECT_EQ(row[11], "1");
+  EXPECT_EQ(row[12], "2");
+  EXPECT_EQ(row[13], "max_iterations");
+  EXPECT_EQ(std::stod(row[14]), 12.5);
+  EXPECT_EQ(row[15], "150");
+  EXPECT_EQ(Split(lines[1], ',')[11], "0");
 }
 
 }  // namespace
