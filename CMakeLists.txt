@@ -23,6 +23,9 @@ find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+# Bullet's CMake config gives paths relative to nothing (Debian 3.24), so
+# pkg-config; single precision, as the mesh is stored in floats.
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet)
 
 # Our own code is warning-free; third-party headers are included as SYSTEM.
 set(EVACSIM_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
