@@ -129,6 +129,7 @@ endwhile()
   set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${file}")
 endfunction()
 
+add_subdirectory(assets)
 add_subdirectory(guidance)
 add_subdirectory(engine)
 add_subdirectory(app)
