@@ -49,7 +49,8 @@ PATHWAYS = [
 # stand. Not used for the mesh.
 BLOCKS = [
     [(20.0, 0.2), (21.5, 4.1)],      # corridor S
-    [(22.0, 11.9), (23.5, 15.1)],    # corridor M1, west of the atrium
+    [(89.0, 11.9), (90.5, 15.1)],    # corridor M1, beside R3 (east of the atrium, as for M2:
+                                     # the atrium and the stair core join M1 and M2)
     [(80.0, 24.9), (81.5, 28.1)],    # corridor M2, beside R3
     [(70.0, 35.9), (71.5, 39.8)],    # corridor N
 ]
