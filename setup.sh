@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # evacsim set-up on Debian 12: installs the missing packages (only those),
 # configures and builds, then either runs the default scene or the tests.
-#   ./setup.sh run    build evacsim and run scenes/simple.yaml into out/ (with a video)
+#   ./setup.sh run    build evacsim and run the campus (medium messiness) into out/ (with a video)
 #   ./setup.sh test   build everything and pass the whole test suite
 set -euo pipefail
 
@@ -15,10 +15,12 @@ packages=(
   libblas-dev liblapack-dev  # ipopt.pc links -llapack -lblas; the -dev package does not pull them
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libopencv-dev              # images and video (H.264 through its FFmpeg backend, in-process)
+  libassimp-dev libbullet-dev  # the 3D world: mesh files of any format, collisions and sight
   libgtest-dev libgmock-dev  # configure reads tests/ in both modes
 )
 if [[ "$mode" == test ]]; then
-  packages+=(ffmpeg)  # ffprobe: the CLI test counts the video's frames
+  packages+=(ffmpeg)   # ffprobe: the CLI test counts the video's frames
+  packages+=(python3)  # the asset generators, which a test reruns and compares
 fi
 missing=()
 for p in "${packages[@]}"; do
@@ -41,7 +43,7 @@ export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=1
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
 if [[ "$mode" == run ]]; then
   cmake --build build --target evacsim -j "$jobs"
-  ./build/evacsim run scenes/simple.yaml --out out --video out/run.mp4
+  ./build/evacsim run scenes/campus.yaml --messiness medium --out out --video out/run.mp4
 else
   cmake --build build -j "$jobs"
   ctest --test-dir build --output-on-failure -j "$jobs"
