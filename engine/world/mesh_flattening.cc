@@ -80,6 +80,35 @@ GridShape CheckedShape(const Eigen::AlignedBox2d& bounds, double cell_m) {
   return {bounds.min(), cell_m, int(w), int(h)};
 }
 
+// The floor estimate at each cell's centre, interpolated once per cell and
+// looked up for each vertex (three interpolations per triangle cost more).
+struct CellFloor {
+  GridShape grid;
+  double level;
+  std::vector<float> z;  // as the grid's cells, NaN where no floor
+
+  // The cell holding p, or the nearest one within a cell of the grid; NaN
+  // beyond.
+  double At(const Eigen::Vector2d& p) const {
+    const Eigen::Vector2d q = (p - grid.origin) / grid.cell_m;
+    const int x = int(std::floor(q.x())), y = int(std::floor(q.y()));
+    if (x < -1 || y < -1 || x > grid.width || y > grid.height) return kNaN;
+    return z[std::size_t(std::clamp(y, 0, grid.height - 1)) * grid.width +
+             std::clamp(x, 0, grid.width - 1)];
+  }
+};
+
+CellFloor SampleFloor(const FloorHeight& floor, const GridShape& grid) {
+  CellFloor out{grid, floor.level(), std::vector<float>(std::size_t(grid.width) * grid.height)};
+  for (int y = 0; y < grid.height; ++y) {
+    for (int x = 0; x < grid.width; ++x) {
+      const Eigen::Vector2d center = grid.origin + grid.cell_m * Eigen::Vector2d(x + 0.5, y + 0.5);
+      out.z[std::size_t(y) * grid.width + x] = float(floor.At(center));
+    }
+  }
+  return out;
+}
+
 // A polygon vertex: its xy and its height above the local floor.
 struct Vertex {
   double x, y, h;
@@ -181,7 +210,7 @@ void SplitByXyEdge(const Triangle3d& t, double max_edge_m, Visit&& visit) {
 // over no floor (a wall's outer face past the last floor tile) takes the
 // others' floor; a piece over none at all (a wall beside a void or a high
 // platform, something outside) is measured from the dominant level.
-Polygon AboveFloor(const Triangle3d& t, const FloorHeight& floor) {
+Polygon AboveFloor(const Triangle3d& t, const CellFloor& floor) {
   std::array<double, 3> f;
   double sum = 0.0;
   int known = 0;
@@ -189,7 +218,7 @@ Polygon AboveFloor(const Triangle3d& t, const FloorHeight& floor) {
     f[i] = floor.At(t[i].head<2>());
     if (!std::isnan(f[i])) sum += f[i], ++known;
   }
-  const double fallback = known > 0 ? sum / known : floor.level();
+  const double fallback = known > 0 ? sum / known : floor.level;
   Polygon out;
   out.n = 3;
   for (int i = 0; i < 3; ++i) {
@@ -204,7 +233,7 @@ struct Masks {
 
 // Each triangle's part in the obstacle band marks the cells under it
 // occupied, its part at floor level marks them floor.
-void SliceTriangles(const std::vector<Triangle3d>& triangles, const FloorHeight& floor,
+void SliceTriangles(const std::vector<Triangle3d>& triangles, const CellFloor& floor,
                     const GridShape& grid, const FlattenParams& params, Masks* masks) {
   const double max_edge = std::max(params.floor.tile_m, params.cell_m);
   const auto slice = [&](const Triangle3d& piece) {
@@ -218,11 +247,11 @@ void SliceTriangles(const std::vector<Triangle3d>& triangles, const FloorHeight&
 }
 
 // A box whose height range meets the band marks its footprint occupied.
-void MarkFurniture(const std::vector<FurnitureBox>& furniture, const FloorHeight& floor,
+void MarkFurniture(const std::vector<FurnitureBox>& furniture, const CellFloor& floor,
                    const GridShape& grid, const FlattenParams& params, cv::Mat* occupied) {
   for (const FurnitureBox& box : furniture) {
     const double f = floor.At(box.center.head<2>());
-    const double base = std::isnan(f) ? floor.level() : f;
+    const double base = std::isnan(f) ? floor.level : f;
     const double bottom = box.center.z() - box.half_extents.z() - base;
     const double top = box.center.z() + box.half_extents.z() - base;
     if (!(top >= params.band_low_m && bottom <= params.band_high_m) || std::isnan(base)) continue;
@@ -260,7 +289,7 @@ void CloseGaps(const FlattenParams& params, Masks* masks) {
 // Occupied where something is in the band, else unknown where no floor,
 // else free. An obstacle over no floor estimate (beside a void) is still
 // an obstacle: the planner must see the wall, whatever stands behind it.
-FlatMap Classify(const GridShape& shape, const FloorHeight& floor, const Masks& masks) {
+FlatMap Classify(const GridShape& shape, const CellFloor& floor, const Masks& masks) {
   FlatMap out;
   out.grid =
       OccupancyGrid(shape.width, shape.height, shape.cell_m, shape.origin, OccupancyGrid::kUnknown);
@@ -269,10 +298,10 @@ FlatMap Classify(const GridShape& shape, const FloorHeight& floor, const Masks& 
     const uchar* occupied = masks.occupied.ptr<uchar>(y);
     const uchar* on_floor = masks.floor.ptr<uchar>(y);
     for (int x = 0; x < shape.width; ++x) {
-      const double f = floor.At(out.grid.CellCenter(x, y));
+      const float f = floor.z[std::size_t(y) * shape.width + x];
       if (!occupied[x] && (std::isnan(f) || !on_floor[x])) continue;
       out.grid.at(x, y) = occupied[x] ? OccupancyGrid::kOccupied : OccupancyGrid::kFree;
-      out.floor_z[std::size_t(y) * shape.width + x] = float(f);
+      out.floor_z[std::size_t(y) * shape.width + x] = f;
     }
   }
   return out;
@@ -317,7 +346,8 @@ FlatMap FlattenMesh(const TriangleMesh& mesh, const std::vector<FurnitureBox>& f
   const std::vector<Triangle3d> triangles = ValidTriangles(mesh, &dropped);
   const Eigen::AlignedBox2d bounds = MapBounds(triangles, params);
   const GridShape shape = CheckedShape(bounds, params.cell_m);
-  const FloorHeight floor = FloorHeight::Estimate(triangles, bounds, params.floor);
+  const CellFloor floor =
+      SampleFloor(FloorHeight::Estimate(triangles, bounds, params.floor), shape);
 
   Masks masks{cv::Mat::zeros(shape.height, shape.width, CV_8U),
               cv::Mat::zeros(shape.height, shape.width, CV_8U)};
