@@ -23,7 +23,9 @@ constexpr double kNoiseM = 0.008;  // each vertex's sigma, clamped to 1.6 cm
 // A scanned floor of two rooms, 12 x 8 m, on a bumpy floor:
 //  - outer walls 0.1 (west), 0.2 (south), 0.3 (east) and 0.15 m (north) thick;
 //  - wall A at x = 6 (0.2 m) with a doorway at y in [2, 2.9] under a lintel
-//    from 2.1 m, and a full-height slot 0.2 m wide at y in [6, 6.2];
+//    from 2.1 m, and a full-height slot 0.2 m wide at y in [6.05, 6.25]
+//    (off the cell boundaries, so that the rasterisation alone leaves a row
+//    of cells open in it);
 //  - wall B, 0.1 m thick and skew, from (0, 3.8) to (5.9, 4.4) splitting the
 //    west half into a south and a north room, with a 0.25 m window in it;
 //  - in the east room a ceiling at 3 m, a desk (top at 0.75 m, no floor
@@ -81,8 +83,8 @@ struct Building {
     b->AddWall(0, 8.075, 12, 8.075, 0.15, z0, h, step);
     // Wall A in three pieces and the lintel, so that its ends are faces.
     b->AddWall(6, 0, 6, 1.9, 0.2, z0, h, step);
-    b->AddWall(6, 3.0, 6, 5.9, 0.2, z0, h, step);
-    b->AddWall(6, 6.3, 6, 8, 0.2, z0, h, step);
+    b->AddWall(6, 3.0, 6, 5.95, 0.2, z0, h, step);
+    b->AddWall(6, 6.35, 6, 8, 0.2, z0, h, step);
     b->AddBox({6, 2.45, 2.55}, {0.1, 0.45, 0.45}, 0.0, step, {}, true);
     // Wall B with its window, 0.25 m wide from 0.6 m to 1.5 m up.
     b->AddWall(0, 3.8, 5.9, 4.4, 0.1, z0, h, step, [](const Eigen::Vector3d& p) {
@@ -159,7 +161,7 @@ TEST(FlattenMesh, WallsOfEveryThicknessAreOccupiedAlongTheirLength) {
   for (double t = 0.1; t < 7.9; t += 0.05) {
     EXPECT_EQ(b.At(-0.05, t), OccupancyGrid::kOccupied) << "west " << t;
     EXPECT_EQ(b.At(12.15, t), OccupancyGrid::kOccupied) << "east " << t;
-    if (t < 1.9 || (t > 3.0 && t < 5.9) || t > 6.3) {
+    if (t < 1.9 || (t > 3.0 && t < 5.95) || t > 6.35) {
       EXPECT_EQ(b.At(6.0, t), OccupancyGrid::kOccupied) << "wall A " << t;
     }
   }
@@ -195,7 +197,7 @@ TEST(FlattenMesh, EveryStraightLineAcrossAClosedWallCrossesAnOccupiedCell) {
 TEST(FlattenMesh, TheDoorwayIsFreeAndJoinsTheTwoSidesTheSlotAndTheWindowAreClosed) {
   const Building& b = TheBuilding();
   EXPECT_EQ(b.At(6.0, 2.45), OccupancyGrid::kFree);
-  EXPECT_EQ(b.At(6.0, 6.1), OccupancyGrid::kOccupied);                            // the slot
+  EXPECT_EQ(b.At(6.0, 6.15), OccupancyGrid::kOccupied);                           // the slot
   EXPECT_EQ(b.At(0.0 + 5.9 * 0.36, 3.8 + 0.6 * 0.36), OccupancyGrid::kOccupied);  // the window
   const cv::Mat labels = FreeComponents(b.map.grid);
   const int south_west = Label(labels, b.map.grid, 3.0, 2.0);
@@ -321,6 +323,23 @@ TEST(FlattenMesh, ARotatedFurnitureBoxMarksItsFootprintAndOneAboveTheBandNothing
     }
   }
   EXPECT_GT(inside, 85);  // 1.6 x 0.6 m
+}
+
+TEST(FlattenMesh, ADoorwayOfPointEightMetresStaysOpenObstaclesPointSixApartStaySeparate) {
+  ScanBuilder b = FlatFloor();
+  b.AddWall(3.03, 0, 3.03, 2.47, 0.2, 0, 3, 100.0);  // the doorway at y in [2.57, 3.37]
+  b.AddWall(3.03, 3.47, 3.03, 6, 0.2, 0, 3, 100.0);
+  FurnitureBox left, right;
+  left.center = {1.0, 1.5, 0.4};
+  left.half_extents = {0.3, 0.3, 0.4};
+  right = left;
+  right.center.x() = 1.0 + 0.6 + 0.6;
+  const FlatMap map = FlattenMesh(b.mesh(), {left, right}, FlattenParams());
+  const OccupancyGrid& g = map.grid;
+  for (double y = 2.7; y < 3.25; y += 0.05) EXPECT_TRUE(g.FreeAt({3.03, y})) << y;
+  for (double x = 1.45; x < 1.76; x += 0.05) EXPECT_TRUE(g.FreeAt({x, 1.5})) << x;
+  const cv::Mat labels = FreeComponents(g);
+  EXPECT_EQ(Label(labels, g, 1.0, 4.0), Label(labels, g, 5.0, 4.0));
 }
 
 TEST(FlattenMesh, DegenerateAndNonFiniteTrianglesAreDroppedAndCounted) {
