@@ -178,19 +178,28 @@ void FillConservative(const Polygon& poly, const GridShape& grid, cv::Mat* mask)
 
 // Bisects a triangle at its longest edge in xy until no edge is longer than
 // max_edge_m, so that the floor under it is close to linear. Bounded by the
-// grid: pieces no smaller than the floor's tiles, so a CAD wall of two
-// triangles gives a few hundred at most.
+// grid: the pieces are no smaller than the floor's tiles, so their number is
+// of the order of the triangle's xy area (or, for a vertical wall, its
+// length) in tiles, whatever the mesh.
 template <typename Visit>
 void SplitByXyEdge(const Triangle3d& t, double max_edge_m, Visit&& visit) {
-  std::vector<Triangle3d> stack = {t};
   const double max2 = max_edge_m * max_edge_m;
+  const auto edge2 = [](const Triangle3d& p, int i) {
+    return (p[(i + 1) % 3] - p[i]).head<2>().squaredNorm();
+  };
+  // A scan's triangles are small: no stack for them.
+  if (edge2(t, 0) <= max2 && edge2(t, 1) <= max2 && edge2(t, 2) <= max2) {
+    visit(t);
+    return;
+  }
+  std::vector<Triangle3d> stack = {t};
   while (!stack.empty()) {
     const Triangle3d piece = stack.back();
     stack.pop_back();
     int longest = 0;
     double longest2 = 0.0;
     for (int i = 0; i < 3; ++i) {
-      const double l2 = (piece[(i + 1) % 3] - piece[i]).head<2>().squaredNorm();
+      const double l2 = edge2(piece, i);
       if (l2 > longest2) longest2 = l2, longest = i;
     }
     if (longest2 <= max2) {
