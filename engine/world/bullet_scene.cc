@@ -49,7 +49,8 @@ struct AnyHit : btCollisionWorld::RayResultCallback {
 
 // A sweep's closest hit among the surfaces the shape moves into. Those it
 // touches and moves away from or along (the floor under a lifting capsule,
-// the wall it slides by) are not in its way.
+// the wall it slides by) are not in its way; Bullet's casters drop most of
+// them already, this makes sure of it.
 struct BlockingHit : btCollisionWorld::ConvexResultCallback {
   explicit BlockingHit(const btVector3& m) : motion(m) {}
   btScalar addSingleResult(btCollisionWorld::LocalConvexResult& hit,
@@ -69,8 +70,8 @@ struct BlockingHit : btCollisionWorld::ConvexResultCallback {
 struct Overlap : btCollisionWorld::ContactResultCallback {
   btScalar addSingleResult(btManifoldPoint& point, const btCollisionObjectWrapper*, int, int,
                            const btCollisionObjectWrapper*, int, int) override {
-    // Bullet also reports near misses (positive distance) within its
-    // contact threshold; touching means overlapping.
+    // Bullet reports points down to m_closestDistanceThreshold (0 here);
+    // grazing at distance 0 is not overlapping.
     if (point.getDistance() < 0) overlaps = true;
     return 0;
   }

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <functional>
+#include <optional>
 #include <random>
 #include <stdexcept>
 
@@ -314,19 +315,35 @@ TEST(BulletScene, TheCapsulePassesThroughTheDoorButNotTheWallBesideIt) {
   EXPECT_LE(blocked.y(), kPerson.radius + 0.02);
 }
 
-TEST(BulletScene, TheCapsuleDoesNotWalkIntoAHoleInTheFloor) {
+// A floor with a hole over x in (3, 4), |y| < 1, and under it, if depth is
+// given, the floor of a pit that deep.
+TriangleMesh Hole(std::optional<double> depth) {
   TriangleMesh mesh;
   AddFloor(mesh, -1, 7, -2, 2, 0.25, Flat,
            [](const Vector3f& p) { return !(p.x() > 3 && p.x() < 4 && std::abs(p.y()) < 1); });
-  const BulletScene scene(mesh, {});
-  const std::vector<Vector3d> path = Walk(scene, {1, 0, 0}, {6, 0}, 60);
-  const Vector3d end = path.back();
-  // The axis stops at the edge: its foot still on the floor.
-  EXPECT_LE(end.x(), 3.06);
-  EXPECT_GE(end.x(), 2.9);
-  for (const Vector3d& feet : path) EXPECT_NEAR(feet.z(), 0, 0.01);
-  // Beside the hole the floor goes on.
-  EXPECT_NEAR(Walk(scene, {1, 1.5, 0}, {6, 1.5}, 60).back().x(), 6, 1e-6);
+  if (depth) AddFloor(mesh, 2.5, 4.5, -1.5, 1.5, 0.25, [&](double, double) { return -*depth; });
+  return mesh;
+}
+
+TEST(BulletScene, TheCapsuleDoesNotWalkIntoAHoleInTheFloor) {
+  for (const std::optional<double> depth : {std::optional<double>(), std::optional<double>(0.5)}) {
+    const BulletScene scene(Hole(depth), {});
+    const std::vector<Vector3d> path = Walk(scene, {1, 0, 0}, {6, 0}, 60);
+    const Vector3d end = path.back();
+    // The axis stops at the edge: its foot still on the floor.
+    EXPECT_LE(end.x(), 3.06);
+    EXPECT_GE(end.x(), 2.9);
+    for (const Vector3d& feet : path) EXPECT_NEAR(feet.z(), 0, 0.01);
+    // Beside the hole the floor goes on.
+    EXPECT_NEAR(Walk(scene, {1, 1.5, 0}, {6, 1.5}, 60).back().x(), 6, 1e-6);
+  }
+}
+
+TEST(BulletScene, TheCapsuleStepsDownIntoAShallowPit) {
+  const BulletScene scene(Hole(0.2), {});  // deeper than a step, within two
+  const std::vector<Vector3d> path = Walk(scene, {1, 0, 0}, {3.5, 0}, 40);
+  EXPECT_NEAR(path.back().x(), 3.5, 1e-6);
+  EXPECT_NEAR(path.back().z(), -0.2, 0.01);
 }
 
 TEST(BulletScene, TheSameWalkGivesTheSameSteps) {
