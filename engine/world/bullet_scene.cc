@@ -255,6 +255,7 @@ bool BulletScene::SegmentClear(const Eigen::Vector3d& a, const Eigen::Vector3d& 
 }
 
 bool BulletScene::SphereCollides(const Eigen::Vector3d& c, double r) const {
+  if (!(r > 0)) throw std::invalid_argument("bullet scene: a sphere needs a radius > 0");
   return impl_->SphereCollides(c, r);
 }
 

@@ -32,10 +32,13 @@ class BulletScene {
   BulletScene& operator=(BulletScene&&) noexcept;
 
   // Nothing on the segment a -> b (stops at the first hit found). A segment
-  // that starts or ends exactly on a surface does not count that surface.
+  // that starts or ends exactly on a surface does not count that surface,
+  // nor a furniture box it starts or ends inside (Bullet's ray test sees a
+  // box only from outside).
   bool SegmentClear(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const;
 
-  // A sphere of radius r at c overlaps the mesh or furniture (the UAV's test).
+  // A sphere of radius r > 0 at c overlaps the mesh or furniture (the UAV's
+  // test); merely touching is not overlapping.
   bool SphereCollides(const Eigen::Vector3d& c, double r) const;
 
   // Height of the first surface below p, at most max_drop down; nullopt if

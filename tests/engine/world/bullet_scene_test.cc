@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <functional>
 #include <optional>
@@ -252,6 +253,30 @@ TEST(BulletScene, TheCapsuleSlidesAlongAWallItWalksIntoAtAnAngle) {
   // Along the wall it keeps all of the wanted motion's component.
   EXPECT_GT(progress, 0.9 * 20 * 0.1);
   EXPECT_NEAR(feet.x(), 6 - kPerson.radius, 0.02);
+}
+
+TEST(BulletScene, TheCapsuleStaysOutOfACornerAndOutOfFurniture) {
+  FurnitureBox cupboard;
+  cupboard.center = {2, 4, 0.6};
+  cupboard.half_extents = {0.3, 0.6, 0.6};
+  cupboard.yaw = 0.3;
+  const BulletScene scene(Room(), {cupboard});
+  for (const Vector3d& feet : Walk(scene, {4, 4, 0}, {8, 8}, 40)) {  // into the north-east corner
+    ASSERT_LE(feet.x(), 6 - kPerson.radius + kSkinTolerance);
+    ASSERT_LE(feet.y(), 6 - kPerson.radius + kSkinTolerance);
+  }
+  // Into the cupboard's turned face: it slides off it, never nearer than
+  // its radius to the cupboard's footprint.
+  const Eigen::Rotation2Dd to_cupboard(-cupboard.yaw);
+  double nearest = 1e9;
+  for (const Vector3d& feet : Walk(scene, {4, 4, 0}, {0.5, 4}, 40)) {
+    const Vector2d local = to_cupboard * Vector2d(feet.head<2>() - cupboard.center.head<2>());
+    const Vector2d outside =
+        (local.cwiseAbs() - cupboard.half_extents.head<2>()).cwiseMax(Vector2d::Zero());
+    nearest = std::min(nearest, outside.norm());
+  }
+  EXPECT_GE(nearest, kPerson.radius - kSkinTolerance);
+  EXPECT_LE(nearest, kPerson.radius + 0.02);  // it got there
 }
 
 TEST(BulletScene, TheCapsuleNeitherPassesThroughNorSticksToANoisyThinWall) {
