@@ -19,6 +19,9 @@ constexpr int kSlideRounds = 4;
 // so a crack in a scanned floor is not a void; narrow, so a person at the
 // edge of a hole does not lean out over it.
 constexpr double kFootRadius = 0.05;
+// Under an overhang between the head and the head lifted by a step (a door
+// lintel) the capsule walks lifted only this much, clearing a flat floor.
+constexpr double kLowLift = 2 * kSkin;
 // Bullet's quantized BVH keeps a triangle's index in 21 bits.
 constexpr int kTrianglesPerPart = 1 << 20;
 // Box edges are rounded by the margin; a centimetre keeps GJK robust
@@ -82,6 +85,9 @@ void CheckMesh(const TriangleMesh& mesh) {
   if (mesh.vertices.empty() || mesh.triangles.empty()) {
     throw std::invalid_argument("bullet scene: the mesh is empty");
   }
+  for (const Eigen::Vector3f& v : mesh.vertices) {
+    if (!v.allFinite()) throw std::invalid_argument("bullet scene: a vertex is not finite");
+  }
   const int n = int(mesh.vertices.size());
   for (const Eigen::Vector3i& t : mesh.triangles) {
     if ((t.array() < 0).any() || (t.array() >= n).any()) {
@@ -92,9 +98,10 @@ void CheckMesh(const TriangleMesh& mesh) {
 }
 
 void CheckCapsule(const CapsuleParams& c) {
-  if (!(c.radius > 0) || !(c.height >= 2 * c.radius) || !(c.step_height >= 0)) {
+  // A step height of 0 would leave no depth to look for ground in.
+  if (!(c.radius > 0) || !(c.height >= 2 * c.radius) || !(c.step_height > 0)) {
     throw std::invalid_argument(
-        "bullet scene: a capsule needs radius > 0, height >= 2 radius and step height >= 0");
+        "bullet scene: a capsule needs radius > 0, height >= 2 radius and step height > 0");
   }
 }
 
@@ -142,9 +149,10 @@ class BulletScene::Impl {
   std::unique_ptr<btBvhTriangleMeshShape> mesh_shape_;
   std::vector<std::unique_ptr<btBoxShape>> box_shapes_;
   std::vector<std::unique_ptr<btCollisionObject>> objects_;
-  // contactTest is not const in Bullet, though it leaves the world as it
-  // was; the queries that use it are const.
-  mutable std::unique_ptr<btCollisionWorld> world_;
+  // Held by pointer, so the const queries may call contactTest, which Bullet
+  // does not mark const though it leaves the world as it was (no
+  // `mutable` needed: a unique_ptr's constness is not the world's).
+  std::unique_ptr<btCollisionWorld> world_;
 };
 
 BulletScene::Impl::Impl(const TriangleMesh& mesh, const std::vector<FurnitureBox>& furniture)
@@ -285,10 +293,15 @@ Eigen::Vector3d BulletScene::WalkCapsule(const Eigen::Vector3d& feet, const Eige
   const Eigen::Vector3d lifted = start + up * lift;
 
   const Eigen::Vector3d motion(target.x() - feet.x(), target.y() - feet.y(), 0);
-  const Eigen::Vector3d moved = impl_->Slide(body, lifted, motion);
+  Eigen::Vector3d moved = impl_->Slide(body, lifted, motion);
+  const auto progress = [&](const Eigen::Vector3d& c) { return (c - start).dot(motion); };
+  if (progress(moved) < motion.squaredNorm() && lift > kLowLift) {
+    const Eigen::Vector3d low = impl_->Slide(body, start + up * kLowLift, motion);
+    if (progress(low) > progress(moved)) moved = low;
+  }
 
   // Ground under the axis within 2 steps below the old feet, else a void.
-  const double drop = lift + 2 * step;
+  const double drop = moved.z() - start.z() + 2 * step;
   const double foot = std::min(kFootRadius, r);
   btSphereShape foot_shape{btScalar(foot)};
   const Eigen::Vector3d foot_centre = moved - to_centre + up * foot;

@@ -25,7 +25,9 @@ class BulletScene {
   // The mesh becomes one static BVH triangle shape (built once, quantized),
   // each box one further static box. The mesh is copied: the scene does not
   // keep a reference to it. Throws std::invalid_argument on an empty mesh, a
-  // triangle index out of range, or a box without positive half extents.
+  // vertex not finite, a triangle index out of range, or a box without
+  // positive half extents. A moved-from scene may only be destroyed or
+  // assigned to.
   BulletScene(const TriangleMesh& mesh, const std::vector<FurnitureBox>& furniture);
   ~BulletScene();
   BulletScene(BulletScene&&) noexcept;
@@ -50,9 +52,11 @@ class BulletScene {
   // `target` (a few tens of cm at most): it slides along walls and furniture
   // instead of passing through, keeps a few millimetres from them, climbs
   // bumps up to step_height, follows the ground down, and stays where it is
-  // if its feet would find no ground within 2 * step_height below. Returns
-  // the new feet. Throws std::invalid_argument on a capsule with radius <= 0,
-  // height < 2 * radius or step_height < 0.
+  // if its feet would find no ground within 2 * step_height below. `feet`
+  // should be on the ground (from GroundBelow or the previous step): feet
+  // higher in the air find no ground and stay there. Returns the new feet.
+  // Throws std::invalid_argument on a capsule with radius <= 0,
+  // height < 2 * radius or step_height <= 0.
   Eigen::Vector3d WalkCapsule(const Eigen::Vector3d& feet, const Eigen::Vector2d& target,
                               const CapsuleParams& capsule) const;
 

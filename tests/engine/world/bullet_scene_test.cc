@@ -117,7 +117,7 @@ std::vector<Vector3d> Walk(const BulletScene& scene, Vector3d feet, const Vector
   return path;
 }
 
-TEST(BulletScene, AnEmptyMeshOrAnIndexOutOfRangeThrows) {
+TEST(BulletScene, AnEmptyMeshAnIndexOutOfRangeOrANanThrows) {
   EXPECT_THROW(BulletScene(TriangleMesh{}, {}), std::invalid_argument);
   TriangleMesh bad;
   bad.vertices = {Vector3f(0, 0, 0), Vector3f(1, 0, 0), Vector3f(0, 1, 0)};
@@ -125,6 +125,11 @@ TEST(BulletScene, AnEmptyMeshOrAnIndexOutOfRangeThrows) {
   EXPECT_THROW(BulletScene(bad, {}), std::invalid_argument);
   bad.triangles = {Eigen::Vector3i(0, 1, 2)};
   EXPECT_NO_THROW(BulletScene(bad, {}));
+  FurnitureBox flat;
+  flat.half_extents.z() = 0;
+  EXPECT_THROW(BulletScene(bad, {flat}), std::invalid_argument);
+  bad.vertices[1].x() = std::nanf("");
+  EXPECT_THROW(BulletScene(bad, {}), std::invalid_argument);
 }
 
 TEST(BulletScene, SightIsBlockedByAWallAndClearAlongACorridorAndThroughTheDoor) {
@@ -331,6 +336,22 @@ TEST(BulletScene, TheCapsuleClimbsAKerbButNotAHalfMetreStep) {
   EXPECT_NEAR(stopped.z(), 0, 0.005);
 }
 
+TEST(BulletScene, TheCapsuleWalksUnderABeamAboveItsHeadButNotUnderALowerOne) {
+  for (const double beam : {1.8, 1.6}) {
+    TriangleMesh mesh;
+    AddFloor(mesh, -1, 6, -2, 2, 0.25, Flat);
+    AddFloor(mesh, 2, 3, -2, 2, 0.25, [&](double, double) { return beam; });  // a slab
+    const BulletScene scene(mesh, {});
+    const Vector3d end = Walk(scene, {0.5, 0, 0}, {4.5, 0}, 50).back();
+    if (beam > kPerson.height) {
+      EXPECT_NEAR(end.x(), 4.5, 1e-6) << "beam at " << beam;
+    } else {
+      EXPECT_NEAR(end.x(), 2 - kPerson.radius, 0.02) << "beam at " << beam;
+    }
+    EXPECT_NEAR(end.z(), 0, 0.005);
+  }
+}
+
 TEST(BulletScene, TheCapsulePassesThroughTheDoorButNotTheWallBesideIt) {
   const BulletScene scene(Room(), {});
   const Vector3d out = Walk(scene, {3, 3, 0}, {3, -2}, 60).back();
@@ -379,11 +400,15 @@ TEST(BulletScene, TheSameWalkGivesTheSameSteps) {
   for (size_t i = 0; i < first.size(); ++i) EXPECT_EQ(first[i], second[i]) << "step " << i;
 }
 
-TEST(BulletScene, ACapsuleShorterThanItsWidthThrows) {
+TEST(BulletScene, AnUnfitCapsuleOrSphereThrows) {
   const BulletScene scene(Room(), {});
   CapsuleParams squat;
   squat.height = 0.4;
   EXPECT_THROW(scene.WalkCapsule({1, 1, 0}, {1.1, 1}, squat), std::invalid_argument);
+  CapsuleParams flat_footed;
+  flat_footed.step_height = 0;
+  EXPECT_THROW(scene.WalkCapsule({1, 1, 0}, {1.1, 1}, flat_footed), std::invalid_argument);
+  EXPECT_THROW(scene.SphereCollides({1, 1, 1}, 0), std::invalid_argument);
 }
 
 }  // namespace
