@@ -2,8 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <functional>
+#include <optional>
 #include <random>
 #include <stdexcept>
 
@@ -115,7 +117,7 @@ std::vector<Vector3d> Walk(const BulletScene& scene, Vector3d feet, const Vector
   return path;
 }
 
-TEST(BulletScene, AnEmptyMeshOrAnIndexOutOfRangeThrows) {
+TEST(BulletScene, AnEmptyMeshAnIndexOutOfRangeOrANanThrows) {
   EXPECT_THROW(BulletScene(TriangleMesh{}, {}), std::invalid_argument);
   TriangleMesh bad;
   bad.vertices = {Vector3f(0, 0, 0), Vector3f(1, 0, 0), Vector3f(0, 1, 0)};
@@ -123,6 +125,11 @@ TEST(BulletScene, AnEmptyMeshOrAnIndexOutOfRangeThrows) {
   EXPECT_THROW(BulletScene(bad, {}), std::invalid_argument);
   bad.triangles = {Eigen::Vector3i(0, 1, 2)};
   EXPECT_NO_THROW(BulletScene(bad, {}));
+  FurnitureBox flat;
+  flat.half_extents.z() = 0;
+  EXPECT_THROW(BulletScene(bad, {flat}), std::invalid_argument);
+  bad.vertices[1].x() = std::nanf("");
+  EXPECT_THROW(BulletScene(bad, {}), std::invalid_argument);
 }
 
 TEST(BulletScene, SightIsBlockedByAWallAndClearAlongACorridorAndThroughTheDoor) {
@@ -253,6 +260,30 @@ TEST(BulletScene, TheCapsuleSlidesAlongAWallItWalksIntoAtAnAngle) {
   EXPECT_NEAR(feet.x(), 6 - kPerson.radius, 0.02);
 }
 
+TEST(BulletScene, TheCapsuleStaysOutOfACornerAndOutOfFurniture) {
+  FurnitureBox cupboard;
+  cupboard.center = {2, 4, 0.6};
+  cupboard.half_extents = {0.3, 0.6, 0.6};
+  cupboard.yaw = 0.3;
+  const BulletScene scene(Room(), {cupboard});
+  for (const Vector3d& feet : Walk(scene, {4, 4, 0}, {8, 8}, 40)) {  // into the north-east corner
+    ASSERT_LE(feet.x(), 6 - kPerson.radius + kSkinTolerance);
+    ASSERT_LE(feet.y(), 6 - kPerson.radius + kSkinTolerance);
+  }
+  // Into the cupboard's turned face: it slides off it, never nearer than
+  // its radius to the cupboard's footprint.
+  const Eigen::Rotation2Dd to_cupboard(-cupboard.yaw);
+  double nearest = 1e9;
+  for (const Vector3d& feet : Walk(scene, {4, 4, 0}, {0.5, 4}, 40)) {
+    const Vector2d local = to_cupboard * Vector2d(feet.head<2>() - cupboard.center.head<2>());
+    const Vector2d outside =
+        (local.cwiseAbs() - cupboard.half_extents.head<2>()).cwiseMax(Vector2d::Zero());
+    nearest = std::min(nearest, outside.norm());
+  }
+  EXPECT_GE(nearest, kPerson.radius - kSkinTolerance);
+  EXPECT_LE(nearest, kPerson.radius + 0.02);  // it got there
+}
+
 TEST(BulletScene, TheCapsuleNeitherPassesThroughNorSticksToANoisyThinWall) {
   TriangleMesh mesh;
   AddFloor(mesh, -1, 6, -5, 5, 0.5, Flat);
@@ -305,6 +336,22 @@ TEST(BulletScene, TheCapsuleClimbsAKerbButNotAHalfMetreStep) {
   EXPECT_NEAR(stopped.z(), 0, 0.005);
 }
 
+TEST(BulletScene, TheCapsuleWalksUnderABeamAboveItsHeadButNotUnderALowerOne) {
+  for (const double beam : {1.8, 1.6}) {
+    TriangleMesh mesh;
+    AddFloor(mesh, -1, 6, -2, 2, 0.25, Flat);
+    AddFloor(mesh, 2, 3, -2, 2, 0.25, [&](double, double) { return beam; });  // a slab
+    const BulletScene scene(mesh, {});
+    const Vector3d end = Walk(scene, {0.5, 0, 0}, {4.5, 0}, 50).back();
+    if (beam > kPerson.height) {
+      EXPECT_NEAR(end.x(), 4.5, 1e-6) << "beam at " << beam;
+    } else {
+      EXPECT_NEAR(end.x(), 2 - kPerson.radius, 0.02) << "beam at " << beam;
+    }
+    EXPECT_NEAR(end.z(), 0, 0.005);
+  }
+}
+
 TEST(BulletScene, TheCapsulePassesThroughTheDoorButNotTheWallBesideIt) {
   const BulletScene scene(Room(), {});
   const Vector3d out = Walk(scene, {3, 3, 0}, {3, -2}, 60).back();
@@ -314,19 +361,35 @@ TEST(BulletScene, TheCapsulePassesThroughTheDoorButNotTheWallBesideIt) {
   EXPECT_LE(blocked.y(), kPerson.radius + 0.02);
 }
 
-TEST(BulletScene, TheCapsuleDoesNotWalkIntoAHoleInTheFloor) {
+// A floor with a hole over x in (3, 4), |y| < 1, and under it, if depth is
+// given, the floor of a pit that deep.
+TriangleMesh Hole(std::optional<double> depth) {
   TriangleMesh mesh;
   AddFloor(mesh, -1, 7, -2, 2, 0.25, Flat,
            [](const Vector3f& p) { return !(p.x() > 3 && p.x() < 4 && std::abs(p.y()) < 1); });
-  const BulletScene scene(mesh, {});
-  const std::vector<Vector3d> path = Walk(scene, {1, 0, 0}, {6, 0}, 60);
-  const Vector3d end = path.back();
-  // The axis stops at the edge: its foot still on the floor.
-  EXPECT_LE(end.x(), 3.06);
-  EXPECT_GE(end.x(), 2.9);
-  for (const Vector3d& feet : path) EXPECT_NEAR(feet.z(), 0, 0.01);
-  // Beside the hole the floor goes on.
-  EXPECT_NEAR(Walk(scene, {1, 1.5, 0}, {6, 1.5}, 60).back().x(), 6, 1e-6);
+  if (depth) AddFloor(mesh, 2.5, 4.5, -1.5, 1.5, 0.25, [&](double, double) { return -*depth; });
+  return mesh;
+}
+
+TEST(BulletScene, TheCapsuleDoesNotWalkIntoAHoleInTheFloor) {
+  for (const std::optional<double> depth : {std::optional<double>(), std::optional<double>(0.5)}) {
+    const BulletScene scene(Hole(depth), {});
+    const std::vector<Vector3d> path = Walk(scene, {1, 0, 0}, {6, 0}, 60);
+    const Vector3d end = path.back();
+    // The axis stops at the edge: its foot still on the floor.
+    EXPECT_LE(end.x(), 3.06);
+    EXPECT_GE(end.x(), 2.9);
+    for (const Vector3d& feet : path) EXPECT_NEAR(feet.z(), 0, 0.01);
+    // Beside the hole the floor goes on.
+    EXPECT_NEAR(Walk(scene, {1, 1.5, 0}, {6, 1.5}, 60).back().x(), 6, 1e-6);
+  }
+}
+
+TEST(BulletScene, TheCapsuleStepsDownIntoAShallowPit) {
+  const BulletScene scene(Hole(0.2), {});  // deeper than a step, within two
+  const std::vector<Vector3d> path = Walk(scene, {1, 0, 0}, {3.5, 0}, 40);
+  EXPECT_NEAR(path.back().x(), 3.5, 1e-6);
+  EXPECT_NEAR(path.back().z(), -0.2, 0.01);
 }
 
 TEST(BulletScene, TheSameWalkGivesTheSameSteps) {
@@ -337,11 +400,15 @@ TEST(BulletScene, TheSameWalkGivesTheSameSteps) {
   for (size_t i = 0; i < first.size(); ++i) EXPECT_EQ(first[i], second[i]) << "step " << i;
 }
 
-TEST(BulletScene, ACapsuleShorterThanItsWidthThrows) {
+TEST(BulletScene, AnUnfitCapsuleOrSphereThrows) {
   const BulletScene scene(Room(), {});
   CapsuleParams squat;
   squat.height = 0.4;
   EXPECT_THROW(scene.WalkCapsule({1, 1, 0}, {1.1, 1}, squat), std::invalid_argument);
+  CapsuleParams flat_footed;
+  flat_footed.step_height = 0;
+  EXPECT_THROW(scene.WalkCapsule({1, 1, 0}, {1.1, 1}, flat_footed), std::invalid_argument);
+  EXPECT_THROW(scene.SphereCollides({1, 1, 1}, 0), std::invalid_argument);
 }
 
 }  // namespace
