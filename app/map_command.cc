@@ -1,5 +1,7 @@
 // evacsim map: the offline map of a map_server map, or of a scene's world
 // (a mesh flattened for the planner), to files and a picture.
+#include <yaml-cpp/yaml.h>
+
 #include <chrono>
 #include <filesystem>
 #include <iostream>
@@ -7,8 +9,6 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
-
-#include <yaml-cpp/yaml.h>
 
 #include "app/commands.h"
 #include "app/scene_options.h"
@@ -62,7 +62,8 @@ std::shared_ptr<const guidance::OfflineMap> MapOfMapFile(const MapOptions& o) {
 std::shared_ptr<const guidance::OfflineMap> MapOfScene(const MapOptions& o,
                                                        nlohmann::ordered_json* summary) {
   if (o.radius_option->count() > 0) {
-    throw std::runtime_error(o.input + ": --radius is for map_server maps; a scene sets uav.radius");
+    throw std::runtime_error(o.input +
+                             ": --radius is for map_server maps; a scene sets uav.radius");
   }
   engine::SceneOptions options;
   options.world_only = true;
@@ -145,9 +146,10 @@ void AddMapCommand(CLI::App& app) {
   cmd->add_option("input", o.input, "Map YAML (map_server format), or a scene (YAML with world:)")
       ->required();
   cmd->add_option("--out", o.out, "Output folder")->capture_default_str();
-  o.radius_option = cmd->add_option("--radius", o.radius,
-                                    "UAV radius (m) for a map_server map: obstacles are inflated by it")
-                        ->capture_default_str();
+  o.radius_option =
+      cmd->add_option("--radius", o.radius,
+                      "UAV radius (m) for a map_server map: obstacles are inflated by it")
+          ->capture_default_str();
   AddMessinessOption(cmd, &o.messiness);
   CLI::Option* start =
       cmd->add_option("--start", o.start, "Also plan a route from X Y")->expected(2);

@@ -30,6 +30,14 @@ double Seconds(Clock::time_point since) {
 
 // Forwards to a world and adds up the time its calls take.
 class TimedWorld : public engine::World {
+  template <typename F>
+  auto Time(F f) const -> decltype(f()) {
+    const auto t0 = Clock::now();
+    auto result = f();
+    seconds_ += Seconds(t0);
+    return result;
+  }
+
  public:
   explicit TimedWorld(const engine::World& inner) : inner_(inner) {}
   bool IsFree(const Eigen::Vector2d& p) const override {
@@ -59,13 +67,6 @@ class TimedWorld : public engine::World {
   }
 
  private:
-  template <typename F>
-  auto Time(F f) const {
-    const auto t0 = Clock::now();
-    auto result = f();
-    seconds_ += Seconds(t0);
-    return result;
-  }
   const engine::World& inner_;
   mutable double seconds_ = 0.0;
 };
@@ -79,8 +80,8 @@ struct WorldBenchOptions {
 };
 
 // Sight lines between random free points, timed in batches of 1000.
-std::vector<double> TimeSightLines(const engine::WorldModel& model, int queries,
-                                   std::uint64_t seed, int* clear) {
+std::vector<double> TimeSightLines(const engine::WorldModel& model, int queries, std::uint64_t seed,
+                                   int* clear) {
   std::vector<Eigen::Vector2d> free;
   const guidance::OccupancyGrid& grid = *model.grid;
   for (int y = 0; y < grid.height; y += 3) {

@@ -7,8 +7,8 @@ namespace {
 
 Eigen::AlignedBox2d ReadBox(const YamlReader& r, const Field& f, const std::string& name) {
   if (!f.node.IsSequence() || f.node.size() != 2) {
-    r.Fail(f.line, "'" + name + "' must be [[x0, y0], [x1, y1]] (got " + YamlReader::Got(f.node) +
-                       ")");
+    r.Fail(f.line,
+           "'" + name + "' must be [[x0, y0], [x1, y1]] (got " + YamlReader::Got(f.node) + ")");
   }
   const Eigen::Vector2d a = r.Vector(YamlReader::Element(f, 0), name + "[0]", 2, "[x0, y0]");
   const Eigen::Vector2d b = r.Vector(YamlReader::Element(f, 1), name + "[1]", 2, "[x1, y1]");
@@ -35,7 +35,8 @@ std::vector<T> ReadList(const YamlReader& r, const Field& f, const std::string& 
 }  // namespace
 
 void ReadSceneMesh(const YamlReader& r, const Field& mesh, SceneMesh* out) {
-  r.CheckMap(mesh, "world.mesh", {"file", "up", "units_to_meters", "cell", "height_band", "bounds"});
+  r.CheckMap(mesh, "world.mesh",
+             {"file", "up", "units_to_meters", "cell", "height_band", "bounds"});
   const Field file = r.Required(mesh, "file", "world.mesh");
   out->file = r.String(file, "world.mesh.file");
   if (out->file.empty()) r.Fail(file.line, "'world.mesh.file' must be the path of a mesh file");
@@ -72,7 +73,8 @@ void ReadSceneMesh(const YamlReader& r, const Field& mesh, SceneMesh* out) {
 void ReadFurnitureLayout(const YamlReader& r, const Field& furniture, FurnitureLayout* out) {
   r.CheckMap(furniture, "world.furniture", {"count", "zones", "pathways", "clear_width", "blocks"});
   const auto box = [&](const Field& f, const std::string& name) { return ReadBox(r, f, name); };
-  out->count = r.Integer(r.Required(furniture, "count", "world.furniture"), "world.furniture.count");
+  out->count =
+      r.Integer(r.Required(furniture, "count", "world.furniture"), "world.furniture.count");
   if (out->count < 0 || out->count > 10000) {
     r.Fail(YamlReader::Get(furniture, "count").line,
            "'world.furniture.count' must be in [0, 10000]");
@@ -80,9 +82,10 @@ void ReadFurnitureLayout(const YamlReader& r, const Field& furniture, FurnitureL
   out->zones = ReadList<Eigen::AlignedBox2d>(r, r.Required(furniture, "zones", "world.furniture"),
                                              "world.furniture.zones", "[[x0, y0], [x1, y1]]", box);
   const auto polyline = [&](const Field& f, const std::string& name) {
-    return ReadList<Eigen::Vector2d>(r, f, name, "[x, y]", [&](const Field& p, const std::string& n) {
-      return Eigen::Vector2d(r.Vector(p, n, 2, "[x, y]"));
-    });
+    return ReadList<Eigen::Vector2d>(r, f, name, "[x, y]",
+                                     [&](const Field& p, const std::string& n) {
+                                       return Eigen::Vector2d(r.Vector(p, n, 2, "[x, y]"));
+                                     });
   };
   if (const Field f = YamlReader::Get(furniture, "pathways")) {
     out->pathways = ReadList<std::vector<Eigen::Vector2d>>(r, f, "world.furniture.pathways",
@@ -93,8 +96,8 @@ void ReadFurnitureLayout(const YamlReader& r, const Field& furniture, FurnitureL
                                   [](double v) { return v >= 0.0 && v <= 20.0; });
   }
   if (const Field f = YamlReader::Get(furniture, "blocks")) {
-    out->blocks = ReadList<Eigen::AlignedBox2d>(r, f, "world.furniture.blocks",
-                                                "[[x0, y0], [x1, y1]]", box);
+    out->blocks =
+        ReadList<Eigen::AlignedBox2d>(r, f, "world.furniture.blocks", "[[x0, y0], [x1, y1]]", box);
   }
 }
 

@@ -53,8 +53,8 @@ FlattenParams Flattening(const Scene& scene, const LoadedMesh& loaded,
   const BuildingExtent extent = FindBuildingExtent(loaded.mesh);
   params.bounds = extent.box;
   if (extent.left_out > 0) {
-    warnings->push_back(scene.Resolve(spec.file).string() + ": warning: " +
-                        std::to_string(extent.left_out) +
+    warnings->push_back(scene.Resolve(spec.file).string() +
+                        ": warning: " + std::to_string(extent.left_out) +
                         " triangles lie outside the building's extent " + Format(extent.box) +
                         " and are left out of the map; set world.mesh.bounds to change it");
   }
@@ -92,8 +92,8 @@ MeshWorldParts BuildMeshWorldParts(const Scene& scene) {
   LoadedMesh loaded = Load(scene);
   parts.warnings = loaded.warnings;
   if (loaded.dropped_degenerate > 0) {
-    parts.warnings.push_back(scene.Resolve(scene.world.mesh.file).string() + ": warning: " +
-                             std::to_string(loaded.dropped_degenerate) +
+    parts.warnings.push_back(scene.Resolve(scene.world.mesh.file).string() +
+                             ": warning: " + std::to_string(loaded.dropped_degenerate) +
                              " degenerate triangles dropped");
   }
   const FlattenParams params = Flattening(scene, loaded, &parts.warnings);

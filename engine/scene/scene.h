@@ -16,8 +16,8 @@
 //   human:    {model: cone, fov_deg, range, speed, stop_distance, scan_rate, eye_height}
 //   sim:      {dt, max_time, stall_time, seed}
 //
-// Only world, goal and start are required (only world, for SceneOptions::world_only); every parameter defaults to
-// guidance::NmpcParams, ConeHumanParams and TrialConfig. An unknown key, a
+// Only world, goal and start are required (only world, for SceneOptions::world_only); every
+// parameter defaults to guidance::NmpcParams, ConeHumanParams and TrialConfig. An unknown key, a
 // wrong type, a value out of range, a start or goal outside the free space and
 // an unreachable goal are errors: LoadScene throws SceneError with a one-line
 // "FILE:LINE: problem" message.
@@ -67,7 +67,7 @@ struct SceneMesh {
   std::optional<Axis> up;        // the up axis as written in the file; wins over its declaration
   double cell_m = 0.1;           // the flattened map's cell
   double band_low_m = 0.1;       // obstacles lie between these heights above the local floor
-  std::optional<double> band_high_m;  // unset: uav.height + uav.radius
+  std::optional<double> band_high_m;          // unset: uav.height + uav.radius
   std::optional<Eigen::AlignedBox2d> bounds;  // unset: the building's extent
 };
 
@@ -76,9 +76,9 @@ struct SceneWorld {
   std::vector<EllipseSpec> ellipses;  // kEllipses: free space is their union
   std::string map;                    // kMap: the map YAML as written
   int map_line = 0;
-  SceneMesh mesh;                     // kMesh
-  FurnitureLayout furniture;          // kMesh: where messiness places furniture
-  int furniture_line = 0;             // 0: the scene has no furniture block
+  SceneMesh mesh;             // kMesh
+  FurnitureLayout furniture;  // kMesh: where messiness places furniture
+  int furniture_line = 0;     // 0: the scene has no furniture block
 };
 
 // The UAV in a 3D world: a sphere at a fixed flight height. The radius also

@@ -175,19 +175,20 @@ void ReadHuman(const YamlReader& r, const Field& map, SceneHuman* h) {
     c.scan_rate_rps = r.NonNegative(f, "human.scan_rate");
   }
   if (const Field f = YamlReader::Get(map, "eye_height")) {
-    h->eye_height_m = r.Number(f, "human.eye_height", "in (0, 3)",
-                               [](double v) { return v > 0.0 && v < 3.0; });
+    h->eye_height_m =
+        r.Number(f, "human.eye_height", "in (0, 3)", [](double v) { return v > 0.0 && v < 3.0; });
   }
 }
 
 void ReadUav(const YamlReader& r, const Field& map, SceneUav* uav) {
   r.CheckMap(map, "uav", {"height", "radius"});
   if (const Field f = YamlReader::Get(map, "height")) {
-    uav->height_m = r.Number(f, "uav.height", "in (0, 100)",
-                             [](double v) { return v > 0.0 && v < 100.0; });
+    uav->height_m =
+        r.Number(f, "uav.height", "in (0, 100)", [](double v) { return v > 0.0 && v < 100.0; });
   }
   if (const Field f = YamlReader::Get(map, "radius")) {
-    uav->radius_m = r.Number(f, "uav.radius", "in (0, 5)", [](double v) { return v > 0.0 && v < 5.0; });
+    uav->radius_m =
+        r.Number(f, "uav.radius", "in (0, 5)", [](double v) { return v > 0.0 && v < 5.0; });
   }
 }
 
@@ -217,8 +218,7 @@ void ReadSim(const YamlReader& r, const Field& map, SceneSim* s) {
 void ReadScene(const YamlReader& r, const YAML::Node& root_node, Scene* scene) {
   if (root_node.IsNull()) r.Fail(0, "the scene is empty (expected world, goal and start)");
   const Field root{root_node, 0, true};  // a missing top-level key has no line
-  r.CheckMap(root, "",
-             {"world", "goal", "start", "guidance", "human", "sim", "uav", "messiness"});
+  r.CheckMap(root, "", {"world", "goal", "start", "guidance", "human", "sim", "uav", "messiness"});
   ReadWorld(r, r.Required(root, "world", ""), &scene->world);
   if (const Field f = YamlReader::Get(root, "messiness")) ReadMessiness(r, f, scene);
   if (const Field f = YamlReader::Get(root, "uav")) ReadUav(r, f, &scene->uav);

@@ -6,7 +6,7 @@
 namespace evacsim::engine {
 namespace {
 
-constexpr double kTail = 0.005;    // dropped from each end, per axis
+constexpr double kTail = 0.005;  // dropped from each end, per axis
 constexpr double kMarginFraction = 0.05;
 constexpr double kMarginM = 1.0;
 

@@ -122,7 +122,8 @@ class Placer {
     }
     const double reach = box.half_extents.head<2>().norm();
     for (const FurnitureBox& other : pieces_) {
-      if ((other.center - box.center).head<2>().norm() < reach + other.half_extents.head<2>().norm()) {
+      if ((other.center - box.center).head<2>().norm() <
+          reach + other.half_extents.head<2>().norm()) {
         return false;
       }
     }
@@ -140,12 +141,9 @@ class Placer {
 
 const char* ToString(Messiness level) {
   switch (level) {
-    case Messiness::kZero:
-      return "zero";
-    case Messiness::kMedium:
-      return "medium";
-    case Messiness::kHigh:
-      return "high";
+    case Messiness::kZero: return "zero";
+    case Messiness::kMedium: return "medium";
+    case Messiness::kHigh: return "high";
   }
   return "?";
 }
@@ -160,10 +158,11 @@ bool ParseMessiness(const std::string& text, Messiness* level) {
   return false;
 }
 
-std::vector<FurnitureBox> PlaceFurniture(const FurnitureLayout& layout, Messiness level,
-                                         std::uint64_t seed, const guidance::OccupancyGrid& bare,
-                                         const std::function<double(const Eigen::Vector2d&)>& floor_z,
-                                         std::vector<int>* blocked_pathways) {
+std::vector<FurnitureBox> PlaceFurniture(
+    const FurnitureLayout& layout, Messiness level, std::uint64_t seed,
+    const guidance::OccupancyGrid& bare,
+    const std::function<double(const Eigen::Vector2d&)>& floor_z,
+    std::vector<int>* blocked_pathways) {
   if (blocked_pathways) blocked_pathways->clear();
   if (level == Messiness::kZero) return {};
   Placer placer(layout, bare, floor_z, seed);

@@ -37,20 +37,23 @@ std::string Lower(std::string s) {
   return s;
 }
 
-void CheckTriangles(const fs::path& path, std::uint64_t triangles, const char* what) {
-  if (triangles > kMaxMeshTriangles) {
-    Fail(path, "declares " + std::to_string(triangles) + " " + what + ", over the limit of " +
-                   std::to_string(kMaxMeshTriangles) + " (kMaxMeshTriangles)");
+// Vertices are limited to three per triangle.
+void CheckCount(const fs::path& path, std::uint64_t count, const char* what,
+                bool vertices = false) {
+  const std::uint64_t limit = vertices ? 3 * kMaxMeshTriangles : kMaxMeshTriangles;
+  if (count > limit) {
+    Fail(path, "declares " + std::to_string(count) + " " + what + ", over the limit of " +
+                   std::to_string(limit) +
+                   (vertices ? " (3 x kMaxMeshTriangles)" : " (kMaxMeshTriangles)"));
   }
 }
 
 // Bytes one PLY value of this type takes in a binary file (0: unknown type).
 int PlyTypeSize(const std::string& type) {
   static const std::map<std::string, int> sizes = {
-      {"char", 1},  {"int8", 1},    {"uchar", 1},  {"uint8", 1},   {"short", 2},
-      {"int16", 2}, {"ushort", 2},  {"uint16", 2}, {"int", 4},     {"int32", 4},
-      {"uint", 4},  {"uint32", 4},  {"float", 4},  {"float32", 4}, {"double", 8},
-      {"float64", 8}};
+      {"char", 1},   {"int8", 1},    {"uchar", 1},  {"uint8", 1},  {"short", 2}, {"int16", 2},
+      {"ushort", 2}, {"uint16", 2},  {"int", 4},    {"int32", 4},  {"uint", 4},  {"uint32", 4},
+      {"float", 4},  {"float32", 4}, {"double", 8}, {"float64", 8}};
   const auto it = sizes.find(type);
   return it == sizes.end() ? 0 : it->second;
 }
@@ -102,8 +105,8 @@ void CheckPly(const fs::path& path, std::uintmax_t size) {
   long double needed = 0;
   for (const Element& e : elements) {
     needed += static_cast<long double>(e.count) * std::max<std::uint64_t>(e.min_bytes, 1);
-    if (e.name == "face") CheckTriangles(path, e.count, "faces");
-    if (e.name == "vertex") CheckTriangles(path, e.count / 3, "vertices / 3");
+    if (e.name == "face") CheckCount(path, e.count, "faces");
+    if (e.name == "vertex") CheckCount(path, e.count, "vertices", true);
     if (needed > available) {
       Fail(path, "PLY header declares " + std::to_string(e.count) + " " + e.name +
                      " elements, more than its " + std::to_string(available) +
@@ -114,12 +117,12 @@ void CheckPly(const fs::path& path, std::uintmax_t size) {
 
 void CheckStl(const fs::path& path, std::uintmax_t size) {
   const std::string head = ReadBytes(path, 0, 84);
-  const bool ascii = Lower(head.substr(0, 5)) == "solid" &&
-                     head.find('\n') != std::string::npos && size != 84;
+  const bool ascii =
+      Lower(head.substr(0, 5)) == "solid" && head.find('\n') != std::string::npos && size != 84;
   if (ascii || head.size() < 84) return;  // ASCII STL declares no counts
   std::uint32_t count = 0;
   std::memcpy(&count, head.data() + 80, 4);
-  CheckTriangles(path, count, "triangles");
+  CheckCount(path, count, "triangles");
   if (84 + 50ull * count > size) {
     Fail(path, "binary STL declares " + std::to_string(count) + " triangles, more than its " +
                    std::to_string(size) + " bytes hold");
@@ -132,7 +135,7 @@ void CheckOff(const fs::path& path, std::uintmax_t size) {
   long double vertices = 0, faces = 0;
   words >> magic >> vertices >> faces;
   if (!words) return;  // assimp reports the malformed header
-  CheckTriangles(path, static_cast<std::uint64_t>(std::max<long double>(faces, 0)), "faces");
+  CheckCount(path, static_cast<std::uint64_t>(std::max<long double>(faces, 0)), "faces");
   if (vertices * 6 + faces * 4 > size) {
     Fail(path, "OFF header declares more vertices and faces than its " + std::to_string(size) +
                    " bytes hold");
@@ -204,8 +207,8 @@ void CheckGltfJson(const fs::path& path, const nlohmann::json& doc, std::uintmax
       {"SCALAR", 1}, {"VEC2", 2}, {"VEC3", 3}, {"VEC4", 4}, {"MAT2", 4}, {"MAT3", 9}, {"MAT4", 16}};
   for (const auto& a : doc.value("accessors", nlohmann::json::array())) {
     const long double count = a.value("count", 0.0L);
-    CheckTriangles(path, static_cast<std::uint64_t>(std::max<long double>(count / 3, 0)),
-                   "accessor elements / 3");
+    CheckCount(path, static_cast<std::uint64_t>(std::max<long double>(count, 0)),
+               "accessor elements", true);
     const auto n = components.find(a.value("type", std::string("SCALAR")));
     const long double bytes = count * (n == components.end() ? 1 : n->second);
     const std::size_t view = a.value("bufferView", views.size());
@@ -252,12 +255,18 @@ void CheckMeshFile(const fs::path& path) {
   // By content as well as by name: assimp also reads a PLY named .txt.
   const std::string ext = Lower(path.extension().string());
   const std::string head = ReadBytes(path, 0, 4096);
-  if (head.rfind("ply", 0) == 0 || ext == ".ply") CheckPly(path, size);
-  else if (head.rfind("glTF", 0) == 0 || ext == ".glb") CheckGltf(path, size, true);
-  else if (head.find("<COLLADA") != std::string::npos || ext == ".dae") CheckCollada(path, size);
-  else if (ext == ".gltf") CheckGltf(path, size, false);
-  else if (ext == ".stl" || Lower(head.substr(0, 5)) == "solid") CheckStl(path, size);
-  else if (head.rfind("OFF", 0) == 0 || ext == ".off") CheckOff(path, size);
+  if (head.rfind("ply", 0) == 0 || ext == ".ply")
+    CheckPly(path, size);
+  else if (head.rfind("glTF", 0) == 0 || ext == ".glb")
+    CheckGltf(path, size, true);
+  else if (head.find("<COLLADA") != std::string::npos || ext == ".dae")
+    CheckCollada(path, size);
+  else if (ext == ".gltf")
+    CheckGltf(path, size, false);
+  else if (ext == ".stl" || Lower(head.substr(0, 5)) == "solid")
+    CheckStl(path, size);
+  else if (head.rfind("OFF", 0) == 0 || ext == ".off")
+    CheckOff(path, size);
 }
 
 }  // namespace evacsim::engine

@@ -110,7 +110,8 @@ struct Collector {
     for (unsigned m = 0; m < node.mNumMeshes; ++m) {
       if (node.mMeshes[m] < scene.mNumMeshes) AddMesh(*scene.mMeshes[node.mMeshes[m]], transform);
     }
-    for (unsigned c = 0; c < node.mNumChildren; ++c) AddNode(*node.mChildren[c], transform, depth + 1);
+    for (unsigned c = 0; c < node.mNumChildren; ++c)
+      AddNode(*node.mChildren[c], transform, depth + 1);
   }
 };
 
@@ -130,13 +131,11 @@ void ChooseUp(const fs::path& path, const aiScene& scene, const MeshLoadOptions&
     positive = geometry.positive;
     loaded->up_source = "geometry";
   }
-  const double chosen = geometry.level_area[static_cast<int>(loaded->up)];
-  const double best = geometry.level_area[static_cast<int>(geometry.axis)];
-  if (loaded->up_source != "geometry" && chosen < 0.5 * best) {
+  if (loaded->up_source != "geometry" && geometry.decisive && geometry.axis != loaded->up) {
     loaded->warnings.push_back(
         path.string() + ": warning: the " + loaded->up_source + " says " + ToString(loaded->up) +
-        " is up, but the floor lies across " + ToString(geometry.axis) + "; if the mesh is on its side, set world.mesh.up: " +
-        ToString(geometry.axis));
+        " is up, but the floor lies across " + ToString(geometry.axis) +
+        "; if the mesh is on its side, set world.mesh.up: " + ToString(geometry.axis));
   }
   RotateToZUp(loaded->up, positive, &loaded->mesh);
 }
@@ -150,7 +149,8 @@ LoadedMesh LoadMesh(const fs::path& file, const MeshLoadOptions& options) {
   CheckMeshFile(file);
   Assimp::Importer importer;
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
-  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
+                              aiPrimitiveType_POINT | aiPrimitiveType_LINE);
   const aiScene* scene =
       importer.ReadFile(file.string(), aiProcess_Triangulate | aiProcess_SortByPType);
   if (!scene || !scene->mRootNode) {
@@ -160,10 +160,10 @@ LoadedMesh LoadMesh(const fs::path& file, const MeshLoadOptions& options) {
   collector.AddNode(*scene->mRootNode, aiMatrix4x4(), 0);
   LoadedMesh loaded = std::move(collector.out);
   if (loaded.mesh.triangles.empty()) {
-    Fail(file, loaded.dropped_degenerate > 0
-                   ? "no triangles: all " + std::to_string(loaded.dropped_degenerate) +
-                         " are degenerate"
-                   : "the mesh has no triangles");
+    Fail(file,
+         loaded.dropped_degenerate > 0
+             ? "no triangles: all " + std::to_string(loaded.dropped_degenerate) + " are degenerate"
+             : "the mesh has no triangles");
   }
   if (loaded.mesh.triangles.size() > kMaxMeshTriangles) {
     Fail(file, "has " + std::to_string(loaded.mesh.triangles.size()) +

@@ -26,8 +26,8 @@ struct MeshLoadOptions {
 struct LoadedMesh {
   TriangleMesh mesh;  // metres, z up, node transforms applied
   int dropped_degenerate = 0;
-  Axis up = Axis::kZ;      // the file's up axis that became +z
-  std::string up_source;   // "scene", "file" or "geometry", for messages
+  Axis up = Axis::kZ;                 // the file's up axis that became +z
+  std::string up_source;              // "scene", "file" or "geometry", for messages
   std::vector<std::string> warnings;  // one line each, naming the file
 };
 

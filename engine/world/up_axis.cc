@@ -4,16 +4,15 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <limits>
-#include <vector>
 #include <unordered_map>
+#include <vector>
 
 namespace evacsim::engine {
 namespace {
 
-constexpr double kBinM = 0.05;       // level histogram bin
-constexpr int kWindowBins = 5;       // a level: 25 cm, for uneven floors
-constexpr double kFacing = 0.95;     // |n_k| above this faces along axis k
+constexpr double kBinM = 0.05;    // level histogram bin
+constexpr int kWindowBins = 5;    // a level: 25 cm, for uneven floors
+constexpr double kFacing = 0.95;  // |n_k| above this faces along axis k
 
 struct Facet {
   Eigen::Vector3d centroid, normal;
@@ -55,16 +54,17 @@ std::pair<double, double> StrongestLevel(const std::unordered_map<long long, dou
 // floor, a wall as large as the floor) the axis of the smallest extent, as
 // buildings are wider than tall; the extents drop the farthest 2 % of the
 // area either side, for stray geometry.
-int UpAxisOf(const std::array<double, 3>& level_area, const std::vector<Facet>& facets) {
+int UpAxisOf(const std::array<double, 3>& level_area, const std::vector<Facet>& facets,
+             bool* decisive) {
   std::array<double, 3> sorted = level_area;
   std::sort(sorted.begin(), sorted.end());
-  const int strongest = static_cast<int>(
-      std::max_element(level_area.begin(), level_area.end()) - level_area.begin());
-  if (sorted[2] >= 2.0 * sorted[1] || facets.empty()) return strongest;
+  const int strongest =
+      static_cast<int>(std::max_element(level_area.begin(), level_area.end()) - level_area.begin());
+  *decisive = sorted[2] >= 2.0 * sorted[1];
+  if (*decisive || facets.empty()) return strongest;
+  std::array<double, 3> extents{};
   double total = 0.0;
   for (const Facet& f : facets) total += f.area;
-  int smallest = strongest;
-  double smallest_extent = std::numeric_limits<double>::infinity();
   for (int k = 0; k < 3; ++k) {
     std::vector<std::pair<double, double>> along;  // coordinate, area
     for (const Facet& f : facets) along.emplace_back(f.centroid[k], f.area);
@@ -76,8 +76,12 @@ int UpAxisOf(const std::array<double, 3>& level_area, const std::vector<Facet>& 
       if (!lo_set && acc >= 0.02 * total) lo = x, lo_set = true;
       if (acc <= 0.98 * total) hi = x;
     }
-    if (hi - lo < smallest_extent) smallest_extent = hi - lo, smallest = k;
+    extents[k] = hi - lo;
   }
+  const int smallest =
+      static_cast<int>(std::min_element(extents.begin(), extents.end()) - extents.begin());
+  std::sort(extents.begin(), extents.end());
+  *decisive = extents[0] < 0.5 * extents[1];
   return smallest;
 }
 
@@ -85,12 +89,9 @@ int UpAxisOf(const std::array<double, 3>& level_area, const std::vector<Facet>& 
 
 const char* ToString(Axis axis) {
   switch (axis) {
-    case Axis::kX:
-      return "x";
-    case Axis::kY:
-      return "y";
-    case Axis::kZ:
-      return "z";
+    case Axis::kX: return "x";
+    case Axis::kY: return "y";
+    case Axis::kZ: return "z";
   }
   return "?";
 }
@@ -119,7 +120,7 @@ UpEstimate EstimateUp(const TriangleMesh& mesh) {
   UpEstimate estimate;
   double levels[3];
   for (int k = 0; k < 3; ++k) std::tie(estimate.level_area[k], levels[k]) = StrongestLevel(bins[k]);
-  const int k = UpAxisOf(estimate.level_area, facets);
+  const int k = UpAxisOf(estimate.level_area, facets, &estimate.decisive);
   estimate.axis = static_cast<Axis>(k);
   double above = 0.0, below = 0.0;
   for (const Facet& f : facets) {
@@ -133,8 +134,8 @@ UpEstimate EstimateUp(const TriangleMesh& mesh) {
 
 void RotateToZUp(Axis axis, bool positive, TriangleMesh* mesh) {
   Eigen::Matrix3f r = Eigen::Matrix3f::Identity();
-  if (axis == Axis::kY) r << 1, 0, 0, 0, 0, -1, 0, 1, 0;  // (x, y, z) -> (x, -z, y)
-  if (axis == Axis::kX) r << 0, 1, 0, 0, 0, 1, 1, 0, 0;   // (x, y, z) -> (y, z, x)
+  if (axis == Axis::kY) r << 1, 0, 0, 0, 0, -1, 0, 1, 0;           // (x, y, z) -> (x, -z, y)
+  if (axis == Axis::kX) r << 0, 1, 0, 0, 0, 1, 1, 0, 0;            // (x, y, z) -> (y, z, x)
   if (!positive) r = Eigen::Vector3f(1, -1, -1).asDiagonal() * r;  // half a turn about x
   for (Eigen::Vector3f& v : mesh->vertices) v = r * v;
 }

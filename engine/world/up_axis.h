@@ -21,6 +21,9 @@ struct UpEstimate {
   // Per axis: the largest area (m^2 in file units) of surface facing along it
   // within 25 cm of one level.
   std::array<double, 3> level_area{};
+  // The geometry leaves no doubt: the strongest level has twice the area of
+  // any other axis's, or the smallest extent is under half the next.
+  bool decisive = false;
 };
 
 UpEstimate EstimateUp(const TriangleMesh& mesh);

@@ -31,18 +31,18 @@ inline void AddBox(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi,
   }
 }
 
-// Two rooms of 6 m x 5 m side by side (x in [0, 12], y in [0, 5]) with a
+// Two rooms of 6 m x 10 m side by side (x in [0, 12], y in [0, 10]) with a
 // floor, 3 m walls 0.2 m thick, and a 1.2 m door between them; metres, z up.
 inline engine::TriangleMesh TwoRooms() {
   engine::TriangleMesh m;
-  AddBox({0, 0, -0.1f}, {12, 5, 0}, &m);             // floor slab
-  AddBox({0, 0, 0}, {12, 0.2f, 3}, &m);              // south
-  AddBox({0, 4.8f, 0}, {12, 5, 3}, &m);              // north
-  AddBox({0, 0, 0}, {0.2f, 5, 3}, &m);               // west
-  AddBox({11.8f, 0, 0}, {12, 5, 3}, &m);             // east
-  AddBox({5.9f, 0, 0}, {6.1f, 1.9f, 3}, &m);         // middle wall, south of the door
-  AddBox({5.9f, 3.1f, 0}, {6.1f, 5, 3}, &m);         // ... north of it
-  AddBox({5.9f, 1.9f, 2.2f}, {6.1f, 3.1f, 3}, &m);   // the door's lintel
+  AddBox({0, 0, -0.1f}, {12, 10, 0}, &m);           // floor slab
+  AddBox({0, 0, 0}, {12, 0.2f, 3}, &m);             // south
+  AddBox({0, 9.8f, 0}, {12, 10, 3}, &m);            // north
+  AddBox({0, 0, 0}, {0.2f, 10, 3}, &m);             // west
+  AddBox({11.8f, 0, 0}, {12, 10, 3}, &m);           // east
+  AddBox({5.9f, 0, 0}, {6.1f, 4.4f, 3}, &m);        // middle wall, south of the door
+  AddBox({5.9f, 5.6f, 0}, {6.1f, 10, 3}, &m);       // ... north of it
+  AddBox({5.9f, 4.4f, 2.2f}, {6.1f, 5.6f, 3}, &m);  // the door's lintel
   return m;
 }
 
@@ -94,12 +94,14 @@ inline std::string ColladaText(const engine::TriangleMesh& m, const std::string&
   out << R"(<?xml version="1.0" encoding="utf-8"?>
 <COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
   <asset><unit name="u" meter=")"
-      << meter << "\"/>" << (up_axis.empty() ? "" : "<up_axis>" + up_axis + "</up_axis>") << R"(</asset>
+      << meter << "\"/>" << (up_axis.empty() ? "" : "<up_axis>" + up_axis + "</up_axis>")
+      << R"(</asset>
   <library_geometries><geometry id="g"><mesh>
     <source id="p"><float_array id="pa" count=")"
       << 3 * m.vertices.size() << "\">" << pos.str() << R"(</float_array>
       <technique_common><accessor source="#pa" count=")"
-      << m.vertices.size() << R"(" stride="3"><param name="X" type="float"/><param name="Y" type="float"/><param name="Z" type="float"/></accessor></technique_common></source>
+      << m.vertices.size()
+      << R"(" stride="3"><param name="X" type="float"/><param name="Y" type="float"/><param name="Z" type="float"/></accessor></technique_common></source>
     <vertices id="v"><input semantic="POSITION" source="#p"/></vertices>
     <triangles count=")"
       << m.triangles.size() << R"("><input semantic="VERTEX" source="#v" offset="0"/><p>)"

@@ -15,16 +15,17 @@
 namespace evacsim::engine {
 namespace {
 
+using testing::ColladaText;
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
-using testing::ColladaText;
 using testing::TempDir;
 using testing::WriteText;
 
 void ExpectSameBox(const Eigen::AlignedBox3f& a, const Eigen::AlignedBox3f& b, float tol) {
   EXPECT_TRUE(a.min().isApprox(b.min(), tol) || (a.min() - b.min()).norm() < tol)
       << a.min().transpose() << " vs " << b.min().transpose();
-  EXPECT_LT((a.max() - b.max()).norm(), tol) << a.max().transpose() << " vs " << b.max().transpose();
+  EXPECT_LT((a.max() - b.max()).norm(), tol)
+      << a.max().transpose() << " vs " << b.max().transpose();
 }
 
 TEST(MeshLoaderSharedData, TheOfficeLoadsInMetresZUpWithTheExtentsOfARealOffice) {
@@ -147,7 +148,7 @@ TEST(MeshLoader, DeclaredCountsBeyondTheFilesSizeAreRefusedBeforeReading) {
             "ply\nformat ascii 1.0\nelement vertex 2000000000\nproperty float x\nproperty float "
             "y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\n"
             "end_header\n0 0 0\n");
-  ExpectRefused(dir / "huge_ascii.ply", "2000000000 vertex");
+  ExpectRefused(dir / "huge_ascii.ply", "2000000000 vertices");
   WriteText(dir / "huge_binary.ply",
             "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty "
             "float y\nproperty float z\nelement face 2000000000\nproperty list uchar int "
