@@ -45,6 +45,7 @@ FlattenParams Flattening(const Scene& scene, const LoadedMesh& loaded,
   FlattenParams params;
   params.cell_m = spec.cell_m;
   params.band_low_m = spec.band_low_m;
+  params.missing_floor = spec.missing_floor;
   params.band_high_m = spec.band_high_m.value_or(scene.uav.height_m + scene.uav.radius_m);
   if (spec.bounds) {
     params.bounds = *spec.bounds;
@@ -112,7 +113,12 @@ WorldModel BuildMeshWorldModel(const Scene& scene) {
   MeshWorldParts parts = BuildMeshWorldParts(scene);
   guidance::OfflineMapParams map_params;
   map_params.uav_radius_m = scene.uav.radius_m;
-  auto map = std::make_shared<const guidance::OfflineMap>(parts.flat->grid, map_params);
+  std::shared_ptr<const guidance::OfflineMap> map;
+  try {
+    map = std::make_shared<const guidance::OfflineMap>(parts.flat->grid, map_params);
+  } catch (const std::invalid_argument& e) {  // e.g. no free cell in the flattened map
+    throw Fail(scene, scene.world.mesh.line, std::string("world.mesh: ") + e.what());
+  }
   MeshWorldParams world;
   world.eye_height_m = scene.human.eye_height_m;
   world.uav_height_m = scene.uav.height_m;

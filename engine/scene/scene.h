@@ -3,7 +3,7 @@
 //
 //   world:    {ellipses: [{center: [x, y], axes: [a, b], angle_deg: 0}, ...]}
 //             or {map: PATH} or {mesh: {file, up, units_to_meters, cell, height_band,
-//             bounds}, furniture: {count, zones, pathways, clear_width, blocks}}
+//             bounds, missing_floor}, furniture: {count, zones, pathways, clear_width, blocks}}
 //   messiness: zero|medium|high     (mesh worlds with furniture)
 //   uav:      {height, radius}
 //   goal:     [x, y]
@@ -37,6 +37,7 @@
 #include "engine/sim/trial.h"
 #include "engine/sim/trial_setup.h"
 #include "engine/world/furniture_placement.h"
+#include "engine/world/mesh_flattening.h"
 #include "engine/world/up_axis.h"
 #include "guidance/nmpc/nmpc_params.h"
 
@@ -69,6 +70,7 @@ struct SceneMesh {
   double band_low_m = 0.1;       // obstacles lie between these heights above the local floor
   std::optional<double> band_high_m;          // unset: uav.height + uav.radius
   std::optional<Eigen::AlignedBox2d> bounds;  // unset: the building's extent
+  MissingFloor missing_floor = MissingFloor::kAuto;  // auto | unknown | free
 };
 
 struct SceneWorld {

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <string>
 
 #include "engine/common/read_file.h"
@@ -28,11 +29,12 @@ constexpr double kMaxSteps = 1e7;
 
 void ReadWorld(const YamlReader& r, const Field& world_field, SceneWorld* world) {
   r.CheckMap(world_field, "world", {"ellipses", "map", "mesh", "furniture"});
-  const int sources = (YamlReader::Get(world_field, "ellipses") ? 1 : 0) +
-                      (YamlReader::Get(world_field, "map") ? 1 : 0) +
-                      (YamlReader::Get(world_field, "mesh") ? 1 : 0);
+  int sources = 0, last_line = 0;
+  for (const char* key : {"ellipses", "map", "mesh"}) {
+    if (const Field f = YamlReader::Get(world_field, key)) ++sources, last_line = std::max(last_line, f.line);
+  }
   if (sources > 1) {
-    r.Fail(world_field.line, "'world' takes one of 'ellipses', 'map' and 'mesh', not several");
+    r.Fail(last_line, "'world' takes one of 'ellipses', 'map' and 'mesh', not several");
   }
   const Field furniture = YamlReader::Get(world_field, "furniture");
   if (furniture && !YamlReader::Get(world_field, "mesh")) {

@@ -114,6 +114,24 @@ double DominantLevel(const std::vector<const Triangle3d*>& horizontal) {
   return sum_w > 0.0 ? sum / sum_w : center;
 }
 
+// A CAD floor is a slab: its underside, facing down, lies below the floor a
+// person stands on, and would be taken for the floor. Where the upward faces
+// have their own floor level a little above (within a slab's thickness),
+// only they are floor. A scan's normals may all point down (then there is no
+// upward level near) or point into the room (then the ceiling's faces are
+// dropped, which is right too).
+void KeepTopsOfSlabs(std::vector<const Triangle3d*>* horizontal, double* level) {
+  constexpr double kSlabM = 0.35;
+  std::vector<const Triangle3d*> up;
+  for (const Triangle3d* t : *horizontal) {
+    if (((*t)[1] - (*t)[0]).cross((*t)[2] - (*t)[0]).z() > 0.0) up.push_back(t);
+  }
+  const double up_level = DominantLevel(up);
+  if (!(up_level >= *level - 1e-6 && up_level <= *level + kSlabM)) return;
+  *horizontal = std::move(up);
+  *level = up_level;
+}
+
 // The height of the triangle's plane over q, if q is inside its xy shadow.
 bool PlaneZAt(const Triangle3d& t, const Eigen::Vector2d& q, double* z) {
   const Eigen::Vector2d a = t[0].head<2>(), b = t[1].head<2>(), c = t[2].head<2>();
@@ -259,9 +277,9 @@ FloorHeight FloorHeight::Estimate(const std::vector<Triangle3d>& triangles,
     out.tiles_y_ = std::max(1, int(std::ceil(bounds.sizes().y() / params.tile_m)));
   }
   const TileLayout tiles{out.origin_, out.tile_m_, out.tiles_x_, out.tiles_y_};
-  const std::vector<const Triangle3d*> horizontal =
-      HorizontalTriangles(triangles, params.min_normal_z);
+  std::vector<const Triangle3d*> horizontal = HorizontalTriangles(triangles, params.min_normal_z);
   out.level_ = DominantLevel(horizontal);
+  KeepTopsOfSlabs(&horizontal, &out.level_);
 
   std::vector<Sample> samples;
   for (const Triangle3d* t : horizontal) {

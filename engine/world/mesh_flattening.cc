@@ -316,6 +316,29 @@ FlatMap Classify(const GridShape& shape, const CellFloor& floor, const Masks& ma
   return out;
 }
 
+// Under MissingFloor::kFree (or kAuto with under half the area known), the
+// whole area is floor, at the floor level where there is no estimate.
+void FillMissingFloor(MissingFloor policy, double lowest_z, CellFloor* floor, Masks* masks) {
+  std::size_t known = 0;
+  for (float z : floor->z) known += std::isnan(z) ? 0 : 1;
+  const bool fill = policy == MissingFloor::kFree ||
+                    (policy == MissingFloor::kAuto && 2 * known < floor->z.size());
+  if (!fill) return;
+  const double level = std::isnan(floor->level) ? lowest_z : floor->level;
+  for (float& z : floor->z) {
+    if (std::isnan(z)) z = float(level);
+  }
+  masks->floor.setTo(1);
+}
+
+double LowestZ(const std::vector<Triangle3d>& triangles) {
+  double lowest = std::numeric_limits<double>::infinity();
+  for (const Triangle3d& t : triangles) {
+    for (const Eigen::Vector3d& v : t) lowest = std::min(lowest, v.z());
+  }
+  return lowest;
+}
+
 }  // namespace
 
 void FlattenParams::Validate() const {
@@ -355,11 +378,11 @@ FlatMap FlattenMesh(const TriangleMesh& mesh, const std::vector<FurnitureBox>& f
   const std::vector<Triangle3d> triangles = ValidTriangles(mesh, &dropped);
   const Eigen::AlignedBox2d bounds = MapBounds(triangles, params);
   const GridShape shape = CheckedShape(bounds, params.cell_m);
-  const CellFloor floor =
-      SampleFloor(FloorHeight::Estimate(triangles, bounds, params.floor), shape);
+  CellFloor floor = SampleFloor(FloorHeight::Estimate(triangles, bounds, params.floor), shape);
 
   Masks masks{cv::Mat::zeros(shape.height, shape.width, CV_8U),
               cv::Mat::zeros(shape.height, shape.width, CV_8U)};
+  FillMissingFloor(params.missing_floor, LowestZ(triangles), &floor, &masks);
   SliceTriangles(triangles, floor, shape, params, &masks);
   MarkFurniture(furniture, floor, shape, params, &masks.occupied);
   CloseGaps(params, &masks);

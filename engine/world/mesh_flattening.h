@@ -15,6 +15,15 @@
 
 namespace evacsim::engine {
 
+// What a cell with no floor under it is. A scan's missing floor is outside
+// or a void; a CAD model (as Gazebo's, whose ground is the world's) often has
+// no floor at all, and its rooms are still walkable.
+enum class MissingFloor {
+  kAuto,     // free at the floor level if under half the area has a floor, else unknown
+  kUnknown,
+  kFree,
+};
+
 struct FlattenParams {
   double cell_m = 0.1;  // the grid's resolution
   // Obstacles: geometry between these heights above the local floor. Below
@@ -27,6 +36,7 @@ struct FlattenParams {
   double min_passage_m = 0.5;
   // A hole in the floor narrower than this (a scan gap) is floor. 0: none.
   double floor_hole_m = 0.5;
+  MissingFloor missing_floor = MissingFloor::kAuto;
   FloorHeightParams floor;
   void Validate() const;  // throws std::invalid_argument naming the field
 };

@@ -263,7 +263,7 @@ const BadCase kBadCases[] = {
     {"MissingGoal", 4, "", 0, "missing key 'goal'"},
     {"MissingUavStart", 7, "", 5, "missing key 'uav' in 'start'"},
     {"MapAndEllipses", 3, "  map: maps/simple.yaml", 3,
-     "'world' takes either 'map' or 'ellipses', not both"},
+     "'world' takes one of 'ellipses', 'map' and 'mesh', not several"},
     {"UavStartOutside", 7, "  uav: [-12, 0, 0]", 7,
      "start.uav (-12, 0) is outside the free space (in no world ellipse)"},
     {"HumanStartOutside", 6, "  human: [0, 6, 0]", 6,

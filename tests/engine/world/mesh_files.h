@@ -31,18 +31,21 @@ inline void AddBox(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi,
   }
 }
 
-// Two rooms of 6 m x 10 m side by side (x in [0, 12], y in [0, 10]) with a
-// floor, 3 m walls 0.2 m thick, and a 1.2 m door between them; metres, z up.
+// Two rooms of about 6 m x 10 m side by side (x in [0, 12.04], y in
+// [0, 10.06]) with a floor slab, 3 m walls 0.23 m thick, and a 1.24 m door
+// between them; metres, z up. No face lies on a multiple of 0.1 m from the
+// corner, so no 0.1 m cell boundary of the flattened map runs along one (a
+// rounding would then move a whole wall by a cell).
 inline engine::TriangleMesh TwoRooms() {
   engine::TriangleMesh m;
-  AddBox({0, 0, -0.1f}, {12, 10, 0}, &m);           // floor slab
-  AddBox({0, 0, 0}, {12, 0.2f, 3}, &m);             // south
-  AddBox({0, 9.8f, 0}, {12, 10, 3}, &m);            // north
-  AddBox({0, 0, 0}, {0.2f, 10, 3}, &m);             // west
-  AddBox({11.8f, 0, 0}, {12, 10, 3}, &m);           // east
-  AddBox({5.9f, 0, 0}, {6.1f, 4.4f, 3}, &m);        // middle wall, south of the door
-  AddBox({5.9f, 5.6f, 0}, {6.1f, 10, 3}, &m);       // ... north of it
-  AddBox({5.9f, 4.4f, 2.2f}, {6.1f, 5.6f, 3}, &m);  // the door's lintel
+  AddBox({0, 0, -0.1f}, {12.04f, 10.06f, 0}, &m);         // floor slab
+  AddBox({0, 0, 0}, {12.04f, 0.23f, 3}, &m);               // south
+  AddBox({0, 9.83f, 0}, {12.04f, 10.06f, 3}, &m);          // north
+  AddBox({0, 0, 0}, {0.23f, 10.06f, 3}, &m);               // west
+  AddBox({11.81f, 0, 0}, {12.04f, 10.06f, 3}, &m);         // east
+  AddBox({5.87f, 0, 0}, {6.11f, 4.43f, 3}, &m);            // middle wall, south of the door
+  AddBox({5.87f, 5.67f, 0}, {6.11f, 10.06f, 3}, &m);       // ... north of it
+  AddBox({5.87f, 4.43f, 2.23f}, {6.11f, 5.67f, 3}, &m);    // the door's lintel
   return m;
 }
 
