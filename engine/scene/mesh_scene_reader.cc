@@ -70,11 +70,15 @@ void ReadSceneMesh(const YamlReader& r, const Field& mesh, SceneMesh* out) {
   }
   if (const Field f = YamlReader::Get(mesh, "missing_floor")) {
     const std::string text = r.String(f, "world.mesh.missing_floor");
-    if (text == "auto") out->missing_floor = MissingFloor::kAuto;
-    else if (text == "unknown") out->missing_floor = MissingFloor::kUnknown;
-    else if (text == "free") out->missing_floor = MissingFloor::kFree;
-    else r.Fail(f.line, "'world.mesh.missing_floor' must be auto, unknown or free (got '" +
-                            text.substr(0, 20) + "')");
+    if (text == "auto")
+      out->missing_floor = MissingFloor::kAuto;
+    else if (text == "unknown")
+      out->missing_floor = MissingFloor::kUnknown;
+    else if (text == "free")
+      out->missing_floor = MissingFloor::kFree;
+    else
+      r.Fail(f.line, "'world.mesh.missing_floor' must be auto, unknown or free (got '" +
+                         text.substr(0, 20) + "')");
   }
 }
 

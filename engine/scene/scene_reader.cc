@@ -31,7 +31,8 @@ void ReadWorld(const YamlReader& r, const Field& world_field, SceneWorld* world)
   r.CheckMap(world_field, "world", {"ellipses", "map", "mesh", "furniture"});
   int sources = 0, last_line = 0;
   for (const char* key : {"ellipses", "map", "mesh"}) {
-    if (const Field f = YamlReader::Get(world_field, key)) ++sources, last_line = std::max(last_line, f.line);
+    if (const Field f = YamlReader::Get(world_field, key))
+      ++sources, last_line = std::max(last_line, f.line);
   }
   if (sources > 1) {
     r.Fail(last_line, "'world' takes one of 'ellipses', 'map' and 'mesh', not several");

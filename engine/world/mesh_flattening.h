@@ -19,7 +19,7 @@ namespace evacsim::engine {
 // or a void; a CAD model (as Gazebo's, whose ground is the world's) often has
 // no floor at all, and its rooms are still walkable.
 enum class MissingFloor {
-  kAuto,     // free at the floor level if under half the area has a floor, else unknown
+  kAuto,  // free at the floor level if under half the area has a floor, else unknown
   kUnknown,
   kFree,
 };

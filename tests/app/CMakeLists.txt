@@ -2,6 +2,7 @@
 evacsim_test_binary(app_tests integration
   cli_test.cc
   map_cli_test.cc
+  mesh_cli_test.cc
   trials_cli_test.cc)
 add_dependencies(app_tests evacsim)
 target_link_libraries(app_tests PRIVATE
@@ -12,4 +13,7 @@ target_link_libraries(app_tests PRIVATE
 # quiet machine (bench mpc --compare: 15.0 s).
 evacsim_test_labels(app_tests
   SLOW
-    Cli.BenchMpcCompareReplaysTheLoopWithBothSolvers)
+    Cli.BenchMpcCompareReplaysTheLoopWithBothSolvers
+    MeshCli.RunGuidesThePersonAcrossTheCampusAtMediumMessiness
+    MeshCli.BenchWorldPrintsItsFiguresAsJson
+    MeshCli.MapDrawsTheFlattenedCampusAndHighMessinessClosesTwoPathways)

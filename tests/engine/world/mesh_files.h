@@ -38,14 +38,14 @@ inline void AddBox(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi,
 // rounding would then move a whole wall by a cell).
 inline engine::TriangleMesh TwoRooms() {
   engine::TriangleMesh m;
-  AddBox({0, 0, -0.1f}, {12.04f, 10.06f, 0}, &m);         // floor slab
-  AddBox({0, 0, 0}, {12.04f, 0.23f, 3}, &m);               // south
-  AddBox({0, 9.83f, 0}, {12.04f, 10.06f, 3}, &m);          // north
-  AddBox({0, 0, 0}, {0.23f, 10.06f, 3}, &m);               // west
-  AddBox({11.81f, 0, 0}, {12.04f, 10.06f, 3}, &m);         // east
-  AddBox({5.87f, 0, 0}, {6.11f, 4.43f, 3}, &m);            // middle wall, south of the door
-  AddBox({5.87f, 5.67f, 0}, {6.11f, 10.06f, 3}, &m);       // ... north of it
-  AddBox({5.87f, 4.43f, 2.23f}, {6.11f, 5.67f, 3}, &m);    // the door's lintel
+  AddBox({0, 0, -0.1f}, {12.04f, 10.06f, 0}, &m);        // floor slab
+  AddBox({0, 0, 0}, {12.04f, 0.23f, 3}, &m);             // south
+  AddBox({0, 9.83f, 0}, {12.04f, 10.06f, 3}, &m);        // north
+  AddBox({0, 0, 0}, {0.23f, 10.06f, 3}, &m);             // west
+  AddBox({11.81f, 0, 0}, {12.04f, 10.06f, 3}, &m);       // east
+  AddBox({5.87f, 0, 0}, {6.11f, 4.43f, 3}, &m);          // middle wall, south of the door
+  AddBox({5.87f, 5.67f, 0}, {6.11f, 10.06f, 3}, &m);     // ... north of it
+  AddBox({5.87f, 4.43f, 2.23f}, {6.11f, 5.67f, 3}, &m);  // the door's lintel
   return m;
 }
 

@@ -80,10 +80,11 @@ TEST(MeshWorld, TwoRoomsFlattenToWallsWithTheDoorBetweenThem) {
   const WorldModel model = WorldOf("world: {mesh: {file: rooms.obj}}", dir / "scene.yaml");
   const guidance::RouteQuery through = model.map->Query({3, 5}, {9, 5});
   ASSERT_EQ(through.status, RouteStatus::kOk) << through.message;
-  EXPECT_NEAR(through.length_m, 6.0, 0.5);  // straight through the 1.2 m door
+  EXPECT_NEAR(through.length_m, 6.0, 0.5);        // straight through the 1.2 m door
   EXPECT_FALSE(model.world->IsFree({6.0, 2.0}));  // the middle wall
   EXPECT_FALSE(model.world->LineOfSight({3, 2}, {9, 2}));
-  EXPECT_TRUE(model.world->LineOfSight({3, 5}, {9, 5}));  // the eye and the UAV pass under the lintel
+  EXPECT_TRUE(
+      model.world->LineOfSight({3, 5}, {9, 5}));  // the eye and the UAV pass under the lintel
 }
 
 TEST(MeshWorldSharedData, TheOfficeFlattensIntoWallsWithARouteFromTheHallToTheLobby) {
@@ -129,8 +130,8 @@ WorldModel* CampusWorld::model_ = nullptr;
 Scene* CampusWorld::scene_ = nullptr;
 
 TEST_F(CampusWorld, SightIsClearAlongACorridorAndBlockedByTheRoomsBetweenTwo) {
-  EXPECT_TRUE(world().LineOfSight({14.0, 2.15}, {50.0, 2.15}));  // corridor S
-  EXPECT_TRUE(world().LineOfSight({20.0, 13.5}, {28.0, 13.5}));  // corridor M1
+  EXPECT_TRUE(world().LineOfSight({14.0, 2.15}, {50.0, 2.15}));   // corridor S
+  EXPECT_TRUE(world().LineOfSight({20.0, 13.5}, {28.0, 13.5}));   // corridor M1
   EXPECT_FALSE(world().LineOfSight({30.0, 2.15}, {30.0, 13.5}));  // the rooms between them
   EXPECT_FALSE(world().LineOfSight({30.0, 13.5}, {30.0, 26.5}));
 }
