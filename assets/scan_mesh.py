@@ -371,3 +371,21 @@ def polyline_length(pts):
         dy = pts[k + 1][1] - pts[k][1]
         total += math.sqrt(dx * dx + dy * dy)
     return total
+
+
+def main(build, name, description, pathways):
+    """A generator's command line: `generate.py OUT.ply` builds the mesh and
+    writes it, with its counts and the pathways' lengths on stderr."""
+    import sys
+    import time
+    if len(sys.argv) != 2:
+        sys.stderr.write("usage: generate.py OUT.ply\n")
+        return 2
+    t0 = time.time()
+    m = build()
+    nv, nf = m.write_ply(sys.argv[1], description)
+    sys.stderr.write("%s: %d vertices, %d triangles, %d holes, %.1f s\n"
+                     % (name, nv, nf, m.holes, time.time() - t0))
+    for k, pts in enumerate(pathways):
+        sys.stderr.write("pathway %d: %.1f m\n" % (k + 1, polyline_length(pts)))
+    return 0

@@ -25,7 +25,6 @@ x = 0.3, x = 109.7, y = 0.3, y = 39.7):
 
 import os
 import sys
-import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 import scan_mesh  # noqa: E402
@@ -122,6 +121,16 @@ def build():
     m.wall("x", 109.85, 0.3, 39.7, 0.3, H_OUT, "wall_outer")
     m.box(109.64, 109.7, 18.8, 21.2, 0.0, 2.3, "exit", skip=("-z", "+x"))
 
+    def door_wall(y_door, r0, r1, into):
+        """A room's wall along y_door from r0 to r1 with an ordinary door, its
+        leaf open at 90 degrees into the room (the +y side when into > 0)."""
+        t = thick()
+        d0 = r0 + rng.range(0.8, 1.6)
+        m.wall("y", y_door, r0, r1, t, H_IN, "wall", openings=[(d0, d0 + 0.95, DOOR_TOP)])
+        face = y_door + into * t * 0.5
+        ya, yb = (face, face + 0.9) if into > 0 else (face - 0.9, face)
+        m.box(d0 + 0.02, d0 + 0.07, ya, yb, 0.0, 2.05, "door", skip=("-z",))
+
     def room_row(y_lo, y_hi, door_side, glass_side):
         """Rooms x 12-96 between walls y = y_lo and y = y_hi; doors on the
         door_side wall ('lo' or 'hi'), some glass fronts on the other."""
@@ -134,13 +143,7 @@ def build():
         into = 1.0 if door_side == "lo" else -1.0
         for k in range(len(xs) - 1):
             r0, r1 = xs[k], xs[k + 1]
-            t = thick()
-            d0 = r0 + rng.range(0.8, 1.6)
-            m.wall("y", y_door, r0, r1, t, H_IN, "wall", openings=[(d0, d0 + 0.95, DOOR_TOP)])
-            # The leaf, open at 90 degrees into the room.
-            face = y_door + into * t * 0.5
-            ya, yb = (face, face + 0.9) if into > 0 else (face - 0.9, face)
-            m.box(d0 + 0.02, d0 + 0.07, ya, yb, 0.0, 2.05, "door", skip=("-z",))
+            door_wall(y_door, r0, r1, into)
             glass = rng.uniform() < 0.4
             m.wall("y", y_glass, r0, r1, 0.1 if glass else thick(), H_IN, "glass" if glass else "wall")
             if k > 0:
@@ -161,12 +164,7 @@ def build():
         xm = (x0 + x1) * 0.5
         for (r0, r1) in ((x0, xm), (xm, x1)):
             for y_door, into in ((15.0, 1.0), (25.0, -1.0)):
-                t = thick()
-                d0 = r0 + rng.range(0.8, 1.6)
-                m.wall("y", y_door, r0, r1, t, H_IN, "wall", openings=[(d0, d0 + 0.95, DOOR_TOP)])
-                face = y_door + into * t * 0.5
-                ya, yb = (face, face + 0.9) if into > 0 else (face - 0.9, face)
-                m.box(d0 + 0.02, d0 + 0.07, ya, yb, 0.0, 2.05, "door", skip=("-z",))
+                door_wall(y_door, r0, r1, into)
                 cy = 17.5 if into > 0 else 22.5
                 m.box(xm - 0.8 if r0 == x0 else xm + 1.0, xm - 0.8 + 1.6 if r0 == x0 else xm + 2.6,
                       cy - 0.4, cy + 0.4, 0.0, 0.75, "desk", skip=("-z",))
@@ -254,16 +252,8 @@ def build():
 
 
 def main():
-    if len(sys.argv) != 2:
-        sys.stderr.write("usage: generate.py OUT.ply\n")
-        return 2
-    t0 = time.time()
-    m = build()
-    nv, nf = m.write_ply(sys.argv[1], "evacsim campus floor, 110 m x 40 m, metres, z up")
-    sys.stderr.write("campus: %d vertices, %d triangles, %d holes, %.1f s\n" % (nv, nf, m.holes, time.time() - t0))
-    for k, pts in enumerate(PATHWAYS):
-        sys.stderr.write("pathway %d: %.1f m\n" % (k + 1, scan_mesh.polyline_length(pts)))
-    return 0
+    return scan_mesh.main(build, "campus", "evacsim campus floor, 110 m x 40 m, metres, z up",
+                          PATHWAYS)
 
 
 if __name__ == "__main__":

@@ -13,7 +13,6 @@ the committed assets/corridor_l/corridor_l.ply is its output.
 
 import os
 import sys
-import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 import scan_mesh  # noqa: E402
@@ -53,15 +52,8 @@ def build():
 
 
 def main():
-    if len(sys.argv) != 2:
-        sys.stderr.write("usage: generate.py OUT.ply\n")
-        return 2
-    t0 = time.time()
-    m = build()
-    nv, nf = m.write_ply(sys.argv[1], "evacsim L corridor, 5 m x 24 m, metres, z up")
-    sys.stderr.write("corridor_l: %d vertices, %d triangles, %d holes, %.1f s\n" % (nv, nf, m.holes, time.time() - t0))
-    sys.stderr.write("pathway: %.1f m\n" % scan_mesh.polyline_length(PATHWAYS[0]))
-    return 0
+    return scan_mesh.main(build, "corridor_l", "evacsim L corridor, 5 m x 24 m, metres, z up",
+                          PATHWAYS)
 
 
 if __name__ == "__main__":
