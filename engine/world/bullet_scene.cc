@@ -115,10 +115,23 @@ class BulletScene::Impl {
     world_.reset();
   }
 
+  // Bullet walks every BVH node a ray crosses, whatever it has hit, so a
+  // long sight line is cast in pieces from its start and stops at the first
+  // piece that hits: most blocked lines are blocked near one end. Each piece
+  // reaches a centimetre into the next, as a ray that ends on a surface does
+  // not see it.
   bool SegmentClear(const btVector3& a, const btVector3& b) const {
-    AnyHit hit;
-    world_->rayTest(a, b, hit);
-    return !hit.hasHit();
+    constexpr btScalar kPieceM = 4.0, kOverlapM = 0.01;
+    const btScalar length = (b - a).length();
+    const btVector3 dir = (b - a) / length;
+    for (btScalar s = 0; s < length; s += kPieceM) {
+      const btVector3 from = a + dir * s;
+      const btVector3 to = s + kPieceM >= length ? b : a + dir * (s + kPieceM + kOverlapM);
+      AnyHit hit;
+      world_->rayTest(from, to, hit);
+      if (hit.hasHit()) return false;
+    }
+    return true;
   }
   std::optional<double> FirstHitZ(const btVector3& a, const btVector3& b) const {
     btCollisionWorld::ClosestRayResultCallback hit(a, b);

@@ -37,7 +37,9 @@ MeshWorld::MeshWorld(std::shared_ptr<const BulletScene> scene, std::shared_ptr<c
 }
 
 bool MeshWorld::LineOfSight(const Eigen::Vector2d& person, const Eigen::Vector2d& uav) const {
-  const Eigen::Vector3d eye(person.x(), person.y(), FloorHeight(person) + params_.eye_height_m);
+  // The flattened floor is within a centimetre or two of the mesh's: enough
+  // for an eye, and a ray cheaper.
+  const Eigen::Vector3d eye(person.x(), person.y(), flat_->FloorAt(person) + params_.eye_height_m);
   return scene_->SegmentClear(eye, Eigen::Vector3d(uav.x(), uav.y(), uav_z_));
 }
 

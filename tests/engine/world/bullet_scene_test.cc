@@ -201,6 +201,20 @@ TEST(BulletScene, SightIsBlockedByAFurnitureBoxTurnedByItsYaw) {
   EXPECT_TRUE(scene.SegmentClear({3.7, 2.75, 1.5}, {3.7, 2.75, 0.05}));
 }
 
+// Long sight lines are cast in 4 m pieces: a wall anywhere along one, at a
+// joint of two pieces or just before its end, blocks it; none, it is clear.
+TEST(BulletScene, ALongSightLineIsBlockedByAWallAnywhereAlongIt) {
+  for (double at : {0.5, 3.99, 4.0, 4.005, 8.0, 19.7, 29.99}) {
+    SCOPED_TRACE(at);
+    TriangleMesh wall;
+    AddWall(wall, at, -1, at, 1, 0, 3);
+    const BulletScene scene(wall, {});
+    EXPECT_FALSE(scene.SegmentClear({0, 0, 1.6}, {30, 0, 1.8}));
+    EXPECT_FALSE(scene.SegmentClear({30, 0, 1.6}, {0, 0, 1.8}));
+    EXPECT_TRUE(scene.SegmentClear({0, 2, 1.6}, {30, 2, 1.8}));  // beside it
+  }
+}
+
 TEST(BulletScene, TheUavSphereCollidesWithAWallOnlyWithinItsRadius) {
   FurnitureBox box;
   box.center = {3, 3, 0.4};
