@@ -14,8 +14,9 @@ struct BuildingExtent {
   int left_out = 0;         // triangles whose centre lies outside it
 };
 
-// The box of the middle 99 % of triangle centres (by count) in x and in y,
-// grown by a margin, then shrunk to the triangles inside it.
+// Along x and along y, the run of triangle centres with the most of them and
+// no gap over 20 m: the box of those runs, grown by a margin, then shrunk to
+// the triangles inside it.
 BuildingExtent FindBuildingExtent(const TriangleMesh& mesh);
 
 }  // namespace evacsim::engine

@@ -166,6 +166,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadMesh{"Missing", "", "nothing.ply", "", "", "nothing.ply: no such mesh file"},
         BadMesh{"Folder", "", "folder.ply", "", "", "not a regular file"},
         BadMesh{"Fifo", "", "fifo.ply", "", "", "not a regular file"},
+        BadMesh{"DevZero", "", "/dev/zero", "", "", "/dev/zero: not a regular file"},
         BadMesh{"Empty", "\n", "empty.obj", "", "", "empty.obj"},
         BadMesh{"Garbage", "ply\nnot a mesh at all\n", "garbage.ply", "", "", "garbage.ply"},
         BadMesh{"NaN", "v 0 0 0\nv 1 0 0\nv nan 1 0\nf 1 2 3\n", "nan.obj", "", "", "not finite"},

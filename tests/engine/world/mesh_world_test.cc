@@ -87,6 +87,31 @@ TEST(MeshWorld, TwoRoomsFlattenToWallsWithTheDoorBetweenThem) {
       model.world->LineOfSight({3, 5}, {9, 5}));  // the eye and the UAV pass under the lintel
 }
 
+// Real meshes carry strays: a few triangles hundreds of metres off and a
+// lone ground plane a kilometre wide. The map covers the building, says what
+// it left out, and world.mesh.bounds sets the area instead.
+TEST(MeshWorld, StrayGeometryIsLeftOutOfTheMapWithAWarning) {
+  const TempDir dir;
+  TriangleMesh mesh = testing::TwoRooms();
+  testing::AddBox({480, 510, 0}, {481, 511, 1}, &mesh);              // 12 stray triangles
+  testing::AddBox({-500, -500, -0.03f}, {500, 500, -0.02f}, &mesh);  // the ground
+  testing::WriteText(dir / "strays.obj", testing::ObjText(mesh));
+  const WorldModel found = WorldOf("world: {mesh: {file: strays.obj}}", dir / "scene.yaml");
+  const OccupancyGrid& grid = *found.grid;
+  EXPECT_NEAR(grid.width * grid.resolution, 12.04, 0.15);
+  EXPECT_NEAR(grid.height * grid.resolution, 10.06, 0.15);
+  ASSERT_EQ(found.warnings.size(), 1u);
+  EXPECT_THAT(found.warnings[0], ::testing::HasSubstr("triangles lie outside the building"));
+  EXPECT_THAT(found.warnings[0], ::testing::HasSubstr("world.mesh.bounds"));
+  EXPECT_EQ(found.map->Query({3, 5}, {9, 5}).status, RouteStatus::kOk);
+
+  const WorldModel given = WorldOf(
+      "world: {mesh: {file: strays.obj, bounds: [[-2, -2], [14, 12]]}}", dir / "scene.yaml");
+  EXPECT_NEAR(given.grid->width * given.grid->resolution, 16.0, 0.11);
+  EXPECT_NEAR(given.grid->origin.x(), -2.0, 1e-9);
+  EXPECT_TRUE(given.warnings.empty());
+}
+
 TEST(MeshWorldSharedData, TheOfficeFlattensIntoWallsWithARouteFromTheHallToTheLobby) {
   const auto office = testing::SharedData("meshes/osrf_first_office.dae");
   EVACSIM_REQUIRE_SHARED_DATA(office);
