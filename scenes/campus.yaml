@@ -16,11 +16,15 @@
 # where the messiness levels put furniture.
 world:
   mesh:
-    file: ../assets/campus/campus.ply   # relative to this file
-    up: z                               # axis that is up in the file
-    units_to_meters: 1.0
+    file: ../assets/campus/campus.ply   # relative to this file; any format assimp reads
+    up: z                               # axis that is up as written in the file (x|y|z); without
+                                        # it, the file's declaration, else found from the floor
+    units_to_meters: 1.0                # times the file's own unit (Collada <unit meter>)
     cell: 0.1                           # grid cell of the flattened map, m
     height_band: [0.1, 2.05]            # obstacles between these heights above the local floor
+                                        # (default: 0.1 to uav.height + uav.radius)
+    # bounds: [[0, 0], [110, 40]]       # the area to map (default: the building's extent)
+    # missing_floor: auto               # auto | unknown | free: what a cell without floor is
   furniture:                            # where the messiness levels place furniture
     count: 40                           # pieces at medium and high
     zones:                              # rectangles [[x0, y0], [x1, y1]] along the pathways where pieces may stand

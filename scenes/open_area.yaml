@@ -14,8 +14,9 @@
 # degrees). Neighbouring ellipses must overlap: the route from the UAV start
 # to the goal is the chain of fewest overlapping ellipses, with one waypoint
 # inside each pair. Instead of ellipses, a world can be a ROS map_server
-# grid map (map: PATH, relative to this file, as scenes/simple.yaml);
-# meshes (mesh:) come later.
+# grid map (map: PATH, relative to this file, as scenes/simple.yaml) or a
+# building mesh flattened for the planner (mesh: {...}, with furniture: for
+# the messiness levels; scenes/campus.yaml shows every key of both).
 world:
   ellipses:
     - {center: [9.0, 12.0], axes: [10.0, 11.5], angle_deg: 0}   # west part
@@ -66,6 +67,13 @@ human:
   speed: 1.0         # walking speed (m/s)
   stop_distance: 1.0 # they stop this close to the UAV (m)
   scan_rate: 0.8     # turn rate while scanning (rad/s)
+  eye_height: 1.6    # mesh worlds: sight starts this high above the floor (m)
+
+# The UAV: in a mesh world it flies at this fixed height above the floor; its
+# radius inflates the obstacles of a map or mesh world's offline map.
+uav:
+  height: 1.8   # m
+  radius: 0.25  # m
 
 # The simulation: control period, time cap and random seed.
 sim:

@@ -10,6 +10,7 @@
 
 #include "engine/scene/scene.h"
 #include "engine/scene/trial_builder.h"
+#include "engine/sim/evaluation.h"
 #include "engine/world/mesh_loader.h"
 #include "tests/engine/world/mesh_files.h"
 #include "tests/shared_data.h"
@@ -134,6 +135,24 @@ TEST(MeshWorldSharedData, TheOfficeInYUpMetresAndZUpCentimetresFlattensToTheSame
   const auto office = testing::SharedData("meshes/osrf_first_office.dae");
   EVACSIM_REQUIRE_SHARED_DATA(office);
   ExpectSameMapInEveryExport(LoadMesh(office, {}).mesh, "office");
+}
+
+// The paper's real corridor (Sec. IV-D): 5 m x 24 m with one turn, as a mesh.
+TEST(MeshWorld, TheLCorridorIsGuidedRoundItsTurnToTheExit) {
+  WorldModel model;
+  const Scene scene =
+      LoadScene(std::string(EVACSIM_SOURCE_DIR) + "/scenes/corridor_l.yaml", &model);
+  ASSERT_TRUE(model.mesh);
+  const Eigen::Vector3f size = model.mesh->Bounds().sizes();
+  EXPECT_NEAR(size.x(), 24.0, 0.5);
+  EXPECT_NEAR(size.y(), 5.0, 0.5);
+  const TrialSetup setup = MakeTrialSetup(scene, model);
+  const TrialResult result = RunSetupTrial(setup);
+  EXPECT_TRUE(result.reached);
+  EXPECT_EQ(result.collisions, 0);
+  EXPECT_GT(result.attention_rate, 0.9);
+  // Round the turn: the person ends up the short leg, north of the long one.
+  EXPECT_GT(result.steps.back().human.position.y(), 3.0);
 }
 
 // The campus, built once for the suite (about 2 s).
