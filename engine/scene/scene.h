@@ -68,8 +68,8 @@ struct SceneMesh {
   std::optional<Axis> up;        // the up axis as written in the file; wins over its declaration
   double cell_m = 0.1;           // the flattened map's cell
   double band_low_m = 0.1;       // obstacles lie between these heights above the local floor
-  std::optional<double> band_high_m;          // unset: uav.height + uav.radius
-  std::optional<Eigen::AlignedBox2d> bounds;  // unset: the building's extent
+  std::optional<double> band_high_m;                 // unset: uav.height + uav.radius
+  std::optional<Eigen::AlignedBox2d> bounds;         // unset: the building's extent
   MissingFloor missing_floor = MissingFloor::kAuto;  // auto | unknown | free
 };
 
