@@ -1,0 +1,4 @@
+target_sources(engine_tests PRIVATE
+  avatar_model_test.cc
+  mesh_building_test.cc
+  uav_model_test.cc)
