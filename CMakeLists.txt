@@ -27,6 +27,8 @@ find_package(assimp 5 REQUIRED)  # mesh files of any format, for the 3D world
 # Bullet's CMake config gives paths relative to nothing (Debian 3.24), so
 # pkg-config; single precision, as the mesh is stored in floats.
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet)
+# OpenGL without a display or GPU (llvmpipe); it exports the gl* functions.
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 
 # Our own code is warning-free; third-party headers are included as SYSTEM.
 set(EVACSIM_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)

@@ -16,6 +16,7 @@ packages=(
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libopencv-dev              # images and video (H.264 through its FFmpeg backend, in-process)
   libassimp-dev libbullet-dev  # the 3D world: mesh files of any format, collisions and sight
+  libosmesa6-dev             # off-screen OpenGL on the CPU (llvmpipe): the rendered views
   libgtest-dev libgmock-dev  # configure reads tests/ in both modes
 )
 if [[ "$mode" == test ]]; then

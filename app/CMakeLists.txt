@@ -4,6 +4,7 @@ add_executable(evacsim
   bench/bench_command.cc
   bench/map_bench.cc
   bench/mpc_bench.cc
+  bench/render_bench.cc
   bench/trials_bench.cc
   bench/world_bench.cc
   map_command.cc
@@ -14,7 +15,7 @@ file(MAKE_DIRECTORY "${app_root}")
 file(CREATE_LINK "${CMAKE_CURRENT_SOURCE_DIR}" "${app_root}/app" SYMBOLIC)
 target_include_directories(evacsim PRIVATE "${app_root}")
 target_link_libraries(evacsim PRIVATE
-  evacsim_batch evacsim_scene evacsim_sim evacsim_maps evacsim_pictures evacsim_world
+  evacsim_batch evacsim_recording evacsim_scene evacsim_sim evacsim_maps evacsim_pictures evacsim_world
   evacsim_common evacsim_guidance CLI11::CLI11)
 target_compile_options(evacsim PRIVATE ${EVACSIM_WARNINGS})
 # ./build/evacsim, as the README and setup.sh call it.

@@ -10,5 +10,6 @@ void AddMpcBench(CLI::App* bench);     // mpc_bench.cc: the NMPC on a closed loo
 void AddMapBench(CLI::App* bench);     // map_bench.cc: offline-map builds and queries
 void AddTrialsBench(CLI::App* bench);  // trials_bench.cc: sweep throughput
 void AddWorldBench(CLI::App* bench);   // world_bench.cc: the 3D world of a mesh scene
+void AddRenderBench(CLI::App* bench);  // render_bench.cc: off-screen frames of a mesh scene
 
 }  // namespace evacsim::app

@@ -10,13 +10,14 @@ void AddBenchCommand(CLI::App& app) {
   bench->require_subcommand(0, 1);
   bench->callback([bench] {
     if (bench->get_subcommands().empty()) {
-      throw CLI::ValidationError("bench needs a benchmark: mpc, map, trials or world");
+      throw CLI::ValidationError("bench needs a benchmark: mpc, map, trials, world or render");
     }
   });
   AddMpcBench(bench);
   AddMapBench(bench);
   AddTrialsBench(bench);
   AddWorldBench(bench);
+  AddRenderBench(bench);
 }
 
 }  // namespace evacsim::app

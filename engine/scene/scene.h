@@ -6,6 +6,7 @@
 //             bounds, missing_floor}, furniture: {count, zones, pathways, clear_width, blocks}}
 //   messiness: zero|medium|high     (mesh worlds with furniture)
 //   uav:      {height, radius}
+//   render:   {width, height, fpv|chase|side|top: {fov_deg, distance, height, near, far}}
 //   goal:     [x, y]
 //   start:    {human: [x, y, yaw], uav: [x, y, yaw]}      (yaw in radians)
 //   guidance: {method: context|no-context|hand-off, viewpoint: ahead|heading,
@@ -33,6 +34,7 @@
 
 #include "engine/common/pose2.h"
 #include "engine/humans/cone_human.h"
+#include "engine/render/render_settings.h"
 #include "engine/sim/solver_kind.h"
 #include "engine/sim/trial.h"
 #include "engine/sim/trial_setup.h"
@@ -130,6 +132,7 @@ struct Scene {
   Messiness messiness = Messiness::kZero;
   int messiness_line = 0;
   SceneUav uav;
+  RenderSettings render;    // the rendered views (mesh worlds); eye_height from human.eye_height
   bool world_only = false;  // read with SceneOptions::world_only: no goal, start or trial
   Eigen::Vector2d goal = Eigen::Vector2d::Zero();  // the exit
   Pose2 human_start;

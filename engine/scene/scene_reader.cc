@@ -4,6 +4,7 @@
 #include "engine/common/read_file.h"
 #include "engine/common/yaml_reader.h"
 #include "engine/scene/mesh_scene_reader.h"
+#include "engine/scene/render_scene_reader.h"
 #include "engine/scene/scene.h"
 #include "engine/scene/trial_builder.h"
 
@@ -221,13 +222,16 @@ void ReadSim(const YamlReader& r, const Field& map, SceneSim* s) {
 void ReadScene(const YamlReader& r, const YAML::Node& root_node, Scene* scene) {
   if (root_node.IsNull()) r.Fail(0, "the scene is empty (expected world, goal and start)");
   const Field root{root_node, 0, true};  // a missing top-level key has no line
-  r.CheckMap(root, "", {"world", "goal", "start", "guidance", "human", "sim", "uav", "messiness"});
+  r.CheckMap(root, "",
+             {"world", "goal", "start", "guidance", "human", "sim", "uav", "messiness", "render"});
   ReadWorld(r, r.Required(root, "world", ""), &scene->world);
   if (const Field f = YamlReader::Get(root, "messiness")) ReadMessiness(r, f, scene);
   if (const Field f = YamlReader::Get(root, "uav")) ReadUav(r, f, &scene->uav);
+  if (const Field f = YamlReader::Get(root, "render")) ReadRenderSettings(r, f, &scene->render);
   if (const Field f = YamlReader::Get(root, "guidance")) ReadGuidance(r, f, &scene->guidance);
   if (const Field f = YamlReader::Get(root, "human")) ReadHuman(r, f, &scene->human);
   if (const Field f = YamlReader::Get(root, "sim")) ReadSim(r, f, &scene->sim);
+  scene->render.eye_height_m = scene->human.eye_height_m;
   if (scene->world_only && !YamlReader::Get(root, "goal") && !YamlReader::Get(root, "start")) {
     return;
   }

@@ -132,7 +132,9 @@ TEST_P(MeshCliBadInput, OneLineNamingTheFileAndNoOutput) {
   const TempDir dir;
   const fs::path mesh = dir / bad.mesh_name;
   if (!bad.mesh_text.empty()) WriteText(mesh, bad.mesh_text);
-  if (std::string(bad.name) == "Fifo") ASSERT_EQ(::mkfifo(mesh.c_str(), 0600), 0);
+  if (std::string(bad.name) == "Fifo") {
+    ASSERT_EQ(::mkfifo(mesh.c_str(), 0600), 0);
+  }
   if (std::string(bad.name) == "Folder") fs::create_directory(mesh);
   WriteText(dir / "bad.yaml", "world:\n  mesh:\n    file: " + mesh.string() + "\n" +
                                   bad.world_extra + (bad.rest.empty() ? kRoomsRest : bad.rest));
@@ -187,6 +189,6 @@ INSTANTIATE_TEST_SUITE_P(
                 "goal"},
         BadMesh{"MessinessWithoutFurniture", RoomsObj(), "rooms.obj", "",
                 std::string(kRoomsRest) + "messiness: high\n", "needs a 'world.furniture'"}),
-    [](const ::testing::TestParamInfo<BadMesh>& info) { return std::string(info.param.name); });
+    [](const ::testing::TestParamInfo<BadMesh>& p) { return std::string(p.param.name); });
 
 }  // namespace

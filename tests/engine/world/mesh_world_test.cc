@@ -192,7 +192,7 @@ TEST_F(CampusWorld, ThePersonStopsAtAWallAndFollowsTheFloorsBumps) {
   // Walking south into the outer wall (a bin may stand against it): the
   // capsule stops, never closer to the wall's face than its radius.
   Eigen::Vector2d p(30.0, 2.15);
-  Eigen::Vector2d before_last_steps;
+  Eigen::Vector2d before_last_steps = p;
   for (int i = 0; i < 40; ++i) {
     if (i == 30) before_last_steps = p;
     p = world().Walk(p, p + Eigen::Vector2d(0.0, -0.1));
