@@ -8,8 +8,10 @@ add_executable(evacsim
   bench/trials_bench.cc
   bench/world_bench.cc
   map_command.cc
+  render_command.cc
   run_command.cc
-  trials_command.cc)
+  trials_command.cc
+  video_command.cc)
 set(app_root "${PROJECT_BINARY_DIR}/include/evacsim_app")
 file(MAKE_DIRECTORY "${app_root}")
 file(CREATE_LINK "${CMAKE_CURRENT_SOURCE_DIR}" "${app_root}/app" SYMBOLIC)

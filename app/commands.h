@@ -9,5 +9,7 @@ void AddRunCommand(CLI::App& app);
 void AddBenchCommand(CLI::App& app);
 void AddMapCommand(CLI::App& app);
 void AddTrialsCommand(CLI::App& app);
+void AddRenderCommand(CLI::App& app);
+void AddVideoCommand(CLI::App& app);
 
 }  // namespace evacsim::app

@@ -13,12 +13,16 @@ int main(int argc, char** argv) {
   evacsim::app::AddRunCommand(app);
   evacsim::app::AddMapCommand(app);
   evacsim::app::AddTrialsCommand(app);
+  evacsim::app::AddRenderCommand(app);
+  evacsim::app::AddVideoCommand(app);
   evacsim::app::AddBenchCommand(app);
   try {
     app.parse(argc, argv);
     if (app.get_subcommands().empty()) {
-      std::fprintf(stderr,
-                   "evacsim: a subcommand is required: run, map, bench (see evacsim --help)\n");
+      std::fprintf(
+          stderr,
+          "evacsim: a subcommand is required: run, trials, merge, map, render, video, bench "
+          "(see evacsim --help)\n");
       return 2;
     }
   } catch (const CLI::CallForHelp& e) {

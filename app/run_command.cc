@@ -2,17 +2,20 @@
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 
 #include "app/commands.h"
+#include "app/frame_options.h"
 #include "app/scene_options.h"
 #include "app/solver_option.h"
 #include "engine/common/atomic_file.h"
 #include "engine/pictures/canvas.h"
 #include "engine/pictures/trial_picture.h"
+#include "engine/recording/frame_sequence.h"
 #include "engine/scene/scene.h"
 #include "engine/scene/trial_builder.h"
 #include "engine/sim/evaluation.h"
@@ -33,6 +36,8 @@ struct RunOptions {
   std::optional<engine::SolverKind> solver;  // default: the scene's
   std::string video;
   engine::VideoOptions video_options;
+  std::string frames;               // mesh worlds: PNG sequences into this folder
+  std::string views = "composite";  // ... of these views
   const CLI::Option* seed_option = nullptr;
   const CLI::Option* method_option = nullptr;
 };
@@ -42,6 +47,32 @@ std::string Percent(const std::optional<double>& v) {
   char text[32];
   std::snprintf(text, sizeof text, "%.1f %%", 100.0 * *v);
   return text;
+}
+
+// The frames and the video: rendered views of a mesh world (the composite
+// for the video), the top-down map video of a 2D one.
+void WriteRenderedOutputs(const RunOptions& options, const engine::Scene& scene,
+                          const engine::WorldModel& model, const engine::TrialSetup& setup,
+                          const engine::TrialResult& result,
+                          const std::vector<engine::FrameView>& views) {
+  if (!model.mesh) {
+    if (!options.video.empty()) {
+      engine::WriteTrialVideo(setup, result, options.video, options.video_options);
+    }
+    return;
+  }
+  if (options.frames.empty() && options.video.empty()) return;
+  engine::TrialRenderer renderer(model, scene.render);
+  const std::vector<engine::Actors> actors =
+      engine::TrialActors(result.steps, scene.human_start, setup.config.dt_s);
+  const std::vector<double> times = StepTimes(result.steps, setup.config.dt_s);
+  if (!options.frames.empty()) {
+    engine::WriteFrameSequences(renderer, actors, times, views, options.frames, &std::cerr);
+  }
+  if (!options.video.empty()) {
+    const double fps = options.video_options.speed / setup.config.dt_s;
+    engine::WriteCompositeVideo(renderer, actors, times, options.video, fps, &std::cerr);
+  }
 }
 
 void Run(const RunOptions& options) {
@@ -66,6 +97,11 @@ void Run(const RunOptions& options) {
     }
     engine::EnsureWritableDirectory(fs::absolute(options.video).parent_path());
   }
+  const std::vector<engine::FrameView> views = ParseViews(options.views);
+  if (!options.frames.empty()) {
+    RequireMeshWorld(model, scene.file, "--frames");
+    engine::EnsureWritableDirectory(fs::absolute(options.frames).parent_path());
+  }
   std::fprintf(stderr, "evacsim run: scene %s seed %llu (method %s, solver %s, out %s)\n",
                scene.file.c_str(), static_cast<unsigned long long>(scene.sim.seed),
                engine::ToString(scene.guidance.method), engine::ToString(scene.guidance.solver),
@@ -87,9 +123,7 @@ void Run(const RunOptions& options) {
 
   // Everything is drawn before the first file is written.
   const std::string png = engine::EncodePng(engine::DrawTrialPicture(setup, result));
-  if (!options.video.empty()) {
-    engine::WriteTrialVideo(setup, result, options.video, options.video_options);
-  }
+  WriteRenderedOutputs(options, scene, model, setup, result, views);
   engine::WriteFileAtomically(out / "trajectory.csv",
                               engine::FormatTrajectoryCsv(result.steps, setup.config.dt_s));
   engine::WriteFileAtomically(out / "trajectory.png", png);
@@ -129,7 +163,14 @@ void AddRunCommand(CLI::App& app) {
   AddMessinessOption(run, &options->messiness);
   AddSolverOption(run, &options->solver,
                   "NMPC backend, ipopt or structured (default: the scene's guidance.solver)");
-  run->add_option("--video", options->video, "Also write a top-down video (H.264 in MP4)");
+  run->add_option("--video", options->video,
+                  "Also write a video (H.264 in MP4): the rendered composite of a mesh world, "
+                  "the top-down map of a 2D one");
+  run->add_option("--frames", options->frames,
+                  "Mesh worlds: write numbered PNG frames per view into this folder");
+  run->add_option("--views", options->views,
+                  "Views for --frames: fpv, chase, side, top, composite (comma-separated)")
+      ->capture_default_str();
   run->add_option("--video-speed", options->video_options.speed,
                   "Simulated seconds per second of video")
       ->capture_default_str();

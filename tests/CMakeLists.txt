@@ -28,7 +28,8 @@ function(evacsim_test_binary name kind)
   target_compile_definitions(${name} PRIVATE
     EVACSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     EVACSIM_SHARED_DIR="${evacsim_shared_dir}"
-    EVACSIM_BINARY="$<TARGET_FILE:evacsim>")
+    EVACSIM_BINARY="$<TARGET_FILE:evacsim>"
+    EVACSIM_TEST_OUTPUT_DIR="${PROJECT_BINARY_DIR}/test-results")
   gtest_discover_tests(${name} TEST_LIST ${name}_TESTS DISCOVERY_MODE PRE_TEST
                        DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES
                        XML_OUTPUT_DIR "${PROJECT_BINARY_DIR}/test-results")
@@ -53,8 +54,9 @@ endfunction()
 # Labels say what a test is: `unit` for a fast test of one piece,
 # `integration` for closed loops, sweeps and the CLI (the binary's kind unless
 # listed under the other one), `slow` for the tests measured over 5 s (-j1),
-# and `shared_data` for the tests of the suites whose name ends in SharedData,
-# which read ../shared/data (tests/shared_data.h). Every test gets its labels
+# `shared_data` for the tests of the suites whose name ends in SharedData,
+# which read ../shared/data (tests/shared_data.h), and `render` for those of
+# the suites whose name starts with Render, which draw off-screen images. Every test gets its labels
 # once, after the tests are listed; a pattern that matches no test is warned
 # about at each ctest run, so that a renamed test does not lose its label.
 function(evacsim_test_labels name)
@@ -114,6 +116,9 @@ foreach(evacsim_test IN LISTS @name@_TESTS)
   list(REMOVE_DUPLICATES evacsim_labels)
   if(evacsim_test MATCHES "^([^./]*/)?[^./]*SharedData\\.")
     list(APPEND evacsim_labels shared_data)
+  endif()
+  if(evacsim_test MATCHES "^([^./]*/)?Render[^./]*\\.")
+    list(APPEND evacsim_labels render)
   endif()
   set_tests_properties("${evacsim_test}" PROPERTIES LABELS "${evacsim_labels}")
 endforeach()

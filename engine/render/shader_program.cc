@@ -80,7 +80,9 @@ void ShaderProgram::Use() const {
   glUseProgram(program_);
 }
 
-void ShaderProgram::SetCut(float z) const { glUniform1f(cut_z_, z); }
+void ShaderProgram::SetCut(float z) const {
+  glUniform1f(cut_z_, z);
+}
 
 void ShaderProgram::SetTransform(const Eigen::Matrix4f& view_projection,
                                  const Eigen::Matrix4f& model) const {

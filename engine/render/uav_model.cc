@@ -13,15 +13,15 @@ constexpr float kReferenceSpanM = 0.5f;  // the span the dimensions below are gi
 
 // The frame's dimensions at the reference span, in metres.
 constexpr float kBodyRadius = 0.08f;  // 0.16 m across
-constexpr float kBodyHeight = 0.04f;
+constexpr float kBodyHeight = 0.06f;  // its orange sides show the marker from any side
 constexpr float kPlateRadius = 0.066f;
 constexpr float kPlateThickness = 0.006f;
 constexpr float kArmHalfWidth = 0.011f;
 constexpr float kArmHalfHeight = 0.008f;
 constexpr float kMotorRadius = 0.016f;
 constexpr float kMotorHeight = 0.024f;
-constexpr float kRotorGap = 0.006f;  // between the motor's top and the disc
-constexpr float kDiscThickness = 0.004f;
+constexpr float kRotorGap = 0.006f;       // between the motor's top and the disc
+constexpr float kDiscThickness = 0.012f;  // a rotor guard seen edge-on still shows its colour
 constexpr float kHubRadius = 0.007f;
 constexpr float kLegOffset = 0.045f;  // the legs' and skids' distance from the axes
 constexpr float kLegHalfWidth = 0.005f;
@@ -43,7 +43,7 @@ float RotorOffset(const UavModelParams& p) {
 
 void AddBody(const UavModelParams& p, float s, TriangleMesh* mesh) {
   // A flat of the octagon faces forward, so the body looks square to the axes.
-  AppendTransformed(Prism(s * kBodyRadius, s * kBodyHeight, 8, p.frame), At({0, 0, 0}, kPi / 8),
+  AppendTransformed(Prism(s * kBodyRadius, s * kBodyHeight, 8, p.marker), At({0, 0, 0}, kPi / 8),
                     mesh);
   const float plate_z = s * (0.5f * kBodyHeight + 0.5f * kPlateThickness);
   AppendTransformed(Prism(s * kPlateRadius, s * kPlateThickness, 8, p.marker),

@@ -1,0 +1,71 @@
+// evacsim render: a still of one view of a mesh scene at time T of its run.
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "app/commands.h"
+#include "app/frame_options.h"
+#include "app/scene_options.h"
+#include "engine/common/atomic_file.h"
+#include "engine/pictures/canvas.h"
+#include "engine/scene/scene.h"
+#include "engine/scene/trial_builder.h"
+#include "engine/sim/evaluation.h"
+
+namespace evacsim::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct RenderOptions {
+  std::string scene;
+  std::string view = "composite";
+  double time_s = 0.0;
+  std::string out;
+  std::string messiness;
+};
+
+void RenderStill(const RenderOptions& o) {
+  const engine::FrameView view = ParseViews(o.view).front();
+  engine::SceneOptions scene_options;
+  scene_options.messiness = MessinessOption(o.messiness);
+  engine::WorldModel model;
+  const engine::Scene scene = engine::LoadScene(o.scene, &model, scene_options);
+  PrintWarnings(model);
+  RequireMeshWorld(model, scene.file, "render");
+  if (fs::is_directory(o.out))
+    throw std::runtime_error(o.out + ": is a folder, not a PNG file name");
+  engine::EnsureWritableDirectory(fs::absolute(o.out).parent_path());
+  const engine::TrialSetup setup = engine::MakeTrialSetup(scene, model);
+  const engine::TrialResult result = engine::RunSetupTrial(setup);
+  const int step = engine::StepAt(result.steps, o.time_s - setup.config.dt_s);
+  if (step < 0) throw std::runtime_error(scene.file + ": the trial has no steps");
+  const std::vector<engine::Actors> actors =
+      engine::TrialActors(result.steps, scene.human_start, setup.config.dt_s);
+  engine::TrialRenderer renderer(model, scene.render);
+  const double t = result.steps[step].t + setup.config.dt_s;
+  engine::WriteFileAtomically(o.out, engine::EncodePng(renderer.Render(view, actors[step], t)));
+  std::printf("wrote %s: %s at t = %.1f s of %.1f s\n", o.out.c_str(), view.Name().c_str(), t,
+              result.tmt_s);
+}
+
+}  // namespace
+
+void AddRenderCommand(CLI::App& app) {
+  auto o = std::make_shared<RenderOptions>();
+  CLI::App* cmd = app.add_subcommand("render", "A still of a mesh scene at a time of its run");
+  cmd->add_option("scene", o->scene, "Scene with a mesh world")->required();
+  cmd->add_option("--view", o->view, "fpv, chase, side, top or composite")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"fpv", "chase", "side", "top", "composite"}));
+  cmd->add_option("--time", o->time_s, "Seconds into the run (clamped to it)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1e6));
+  cmd->add_option("--out", o->out, "PNG file")->required();
+  AddMessinessOption(cmd, &o->messiness);
+  cmd->callback([o] { RenderStill(*o); });
+}
+
+}  // namespace evacsim::app
