@@ -39,6 +39,11 @@ cv::Mat TrialRenderer::RenderView(View view, const Actors& actors, int width, in
   return scene_->Render(ViewCameraFor(view, settings_, shown), shown, width, height, cull, stats);
 }
 
+cv::Mat TrialRenderer::RenderCamera(const Camera& camera, const Actors& actors, int width,
+                                    int height) {
+  return scene_->Render(camera, actors, width, height);
+}
+
 cv::Mat TrialRenderer::Render(const FrameView& view, const Actors& actors, double time_s) {
   const int w = settings_.width, h = settings_.height;
   if (!view.composite) return RenderView(view.view, actors, w, h);

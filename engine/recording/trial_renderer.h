@@ -37,6 +37,8 @@ class TrialRenderer {
   cv::Mat Render(const FrameView& view, const Actors& actors, double time_s);
   cv::Mat RenderView(View view, const Actors& actors, int width, int height,
                      RenderStats* stats = nullptr, bool cull = true);
+  // From any camera (the tests' own).
+  cv::Mat RenderCamera(const Camera& camera, const Actors& actors, int width, int height);
   const std::string& gl_version() const { return gl_version_; }
 
  private:

@@ -29,7 +29,10 @@ in vec3 tint;
 uniform float cut_z;
 out vec4 frag;
 void main() {
-  if (world.z > cut_z) discard;  // the ceiling and roof, cut away for the views from above
+  // The views from above look in through the ceiling: above the cut, what is
+  // seen from its back (a ceiling from above) is not drawn, what is seen
+  // from its front (the tops and faces of walls) is.
+  if (world.z > cut_z && !gl_FrontFacing) discard;
   vec3 n = normalize(cross(dFdx(world), dFdy(world)));
   vec3 light = normalize(vec3(0.35, 0.25, 0.9));
   // Two-sided: a scan's faces point either way.

@@ -3,11 +3,12 @@ evacsim_test_binary(app_tests integration
   cli_test.cc
   map_cli_test.cc
   mesh_cli_test.cc
+  render_cli_test.cc
   trials_cli_test.cc)
 add_dependencies(app_tests evacsim)
 target_link_libraries(app_tests PRIVATE
   evacsim_batch evacsim_scene evacsim_sim evacsim_maps evacsim_pictures evacsim_world
-  evacsim_common evacsim_guidance)
+  evacsim_common evacsim_guidance opencv_core opencv_imgcodecs)
 
 # All integration: each runs the CLI. Slow: over 5 s in a -j1 run on the
 # quiet machine (bench mpc --compare: 15.0 s).
@@ -16,4 +17,5 @@ evacsim_test_labels(app_tests
     Cli.BenchMpcCompareReplaysTheLoopWithBothSolvers
     MeshCli.RunGuidesThePersonAcrossTheCampusAtMediumMessiness
     MeshCli.BenchWorldPrintsItsFiguresAsJson
-    MeshCli.MapDrawsTheFlattenedCampusAndHighMessinessClosesTwoPathways)
+    MeshCli.MapDrawsTheFlattenedCampusAndHighMessinessClosesTwoPathways
+    RenderCli.FramesPerViewAndAVideoOfThem)

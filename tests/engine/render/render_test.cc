@@ -6,6 +6,7 @@
 #include <cmath>
 #include <memory>
 #include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include "engine/recording/trial_renderer.h"
 #include "engine/render/offscreen_context.h"
@@ -174,6 +175,80 @@ TEST_F(RenderCampus, AWallHidesTheUavWhenBulletsRaySaysItIsHidden) {
   const Actors seen = At({30.0, 2.15}, 0.0, {34.0, 2.15});
   ASSERT_TRUE(model_->world->LineOfSight({30.0, 2.15}, {34.0, 2.15}));
   EXPECT_GT(MarkerPixels(renderer_->RenderView(View::kFpv, seen, 320, 240), nullptr), 4);
+}
+
+// The top view looks down through the cut ceiling: where the flattened map
+// has something, the image shows a wall's light grey top or a desk; where it
+// is free,
+// the pale beige floor. The camera is the top view's, raised to 250 m and
+// narrowed to 4 degrees, so that a wall's top (3 m up) falls on the floor it
+// stands on to within 5 cm; each pixel is traced back to that floor.
+TEST_F(RenderCampus, TheTopViewShowsTheWallsWhereTheFlattenedMapHasThem) {
+  const Actors a = At({30.0, 8.0}, 0.0, {32.0, 8.0});
+  const int w = 320, h = 240;
+  RenderSettings far = scene_->render;
+  far.top.height_m = 250.0;
+  far.top.fov_deg = 4.0;
+  far.top.far_m = 400.0;
+  const Camera camera = ViewCameraFor(View::kTop, far, a);
+  const cv::Mat image = renderer_->RenderCamera(camera, a, w, h);
+  const Eigen::Matrix4d inverse =
+      (camera.Projection(double(w) / h) * camera.View()).cast<double>().inverse();
+  const guidance::OccupancyGrid& grid = *model_->grid;
+  // Something in the map within 0.15 m of a cell.
+  const auto near_obstacle = [&](const Eigen::Vector2i& c) {
+    for (int dy = -2; dy <= 2; ++dy) {
+      for (int dx = -2; dx <= 2; ++dx) {
+        if (grid.InBounds(c.x() + dx, c.y() + dy) &&
+            grid.at(c.x() + dx, c.y() + dy) == guidance::OccupancyGrid::kOccupied) {
+          return true;
+        }
+      }
+    }
+    return false;
+  };
+  // The floor's pale beige: the walls' tops are grey, the desks brown.
+  const auto floor_pixel = [&](int x, int y) {
+    const cv::Vec3b bgr = image.at<cv::Vec3b>(y, x);
+    const int warmth = bgr[2] - bgr[0];
+    return warmth >= 8 && warmth <= 45 && bgr[1] < 200;
+  };
+  cv::Mat shown(h, w, CV_8U);  // 1 where the pixel shows something other than floor
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) shown.at<uchar>(y, x) = floor_pixel(x, y) ? 0 : 1;
+  }
+  int things = 0, things_in_map = 0, walls = 0, walls_shown = 0;
+  for (int y = 6; y < h - 6; ++y) {
+    for (int x = 6; x < w - 6; ++x) {
+      // The pixel's ray, from the near plane to the far one, met with the floor.
+      const double nx = (x + 0.5) / w * 2 - 1, ny = 1 - (y + 0.5) / h * 2;
+      const Eigen::Vector4d near = inverse * Eigen::Vector4d(nx, ny, -1, 1);
+      const Eigen::Vector4d far_point = inverse * Eigen::Vector4d(nx, ny, 1, 1);
+      const Eigen::Vector3d p0 = near.head<3>() / near.w(),
+                            p1 = far_point.head<3>() / far_point.w();
+      const double t = (a.human_feet.z() - p0.z()) / (p1.z() - p0.z());
+      const Eigen::Vector2d ground = (p0 + t * (p1 - p0)).head<2>();
+      if ((ground - a.human_feet.head<2>()).norm() < 0.6 ||
+          (ground - a.uav.head<2>()).norm() < 0.6) {
+        continue;  // the actors are not in the map
+      }
+      const Eigen::Vector2i cell = grid.CellOf(ground);
+      if (!grid.InBounds(cell.x(), cell.y())) continue;
+      if (shown.at<uchar>(y, x)) ++things, things_in_map += near_obstacle(cell) ? 1 : 0;
+      if (grid.at(cell.x(), cell.y()) == guidance::OccupancyGrid::kOccupied) {
+        ++walls;
+        walls_shown += cv::countNonZero(shown(cv::Rect(x - 6, y - 6, 13, 13))) > 0 ? 1 : 0;
+      }
+    }
+  }
+  ASSERT_GT(things, 500);
+  ASSERT_GT(walls, 500);
+  EXPECT_GT(double(things_in_map) / things, 0.9) << things_in_map << " of " << things;
+  // The other way round holds less well: the map's obstacles are grown by
+  // its conservative fill and closing, and some wall tops are not drawn
+  // (their faces are seen from behind above the cut). Measured: two thirds
+  // of the occupied cells show a wall or desk within 0.3 m.
+  EXPECT_GT(double(walls_shown) / walls, 0.6) << walls_shown << " of " << walls;
 }
 
 }  // namespace
