@@ -4,6 +4,7 @@
 #include <iostream>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "app/commands.h"
 #include "app/frame_options.h"
@@ -27,17 +28,28 @@ struct RenderOptions {
   std::string messiness;
 };
 
+// --out with each view's name for {view}.
+std::string OutFor(const std::string& out, const engine::FrameView& view) {
+  const std::size_t at = out.find("{view}");
+  return at == std::string::npos ? out : out.substr(0, at) + view.Name() + out.substr(at + 6);
+}
+
 void RenderStill(const RenderOptions& o) {
-  const engine::FrameView view = ParseViews(o.view).front();
+  const std::vector<engine::FrameView> views = ParseViews(o.view);
+  if (views.size() > 1 && o.out.find("{view}") == std::string::npos) {
+    throw std::runtime_error("--out needs {view} in it for several views, e.g. out/{view}.png");
+  }
   engine::SceneOptions scene_options;
   scene_options.messiness = MessinessOption(o.messiness);
   engine::WorldModel model;
   const engine::Scene scene = engine::LoadScene(o.scene, &model, scene_options);
   PrintWarnings(model);
   RequireMeshWorld(model, scene.file, "render");
-  if (fs::is_directory(o.out))
-    throw std::runtime_error(o.out + ": is a folder, not a PNG file name");
-  engine::EnsureWritableDirectory(fs::absolute(o.out).parent_path());
+  for (const engine::FrameView& view : views) {
+    const std::string out = OutFor(o.out, view);
+    if (fs::is_directory(out)) throw std::runtime_error(out + ": is a folder, not a PNG file name");
+    engine::EnsureWritableDirectory(fs::absolute(out).parent_path());
+  }
   const engine::TrialSetup setup = engine::MakeTrialSetup(scene, model);
   const engine::TrialResult result = engine::RunSetupTrial(setup);
   const int step = engine::StepAt(result.steps, o.time_s - setup.config.dt_s);
@@ -46,9 +58,12 @@ void RenderStill(const RenderOptions& o) {
       engine::TrialActors(result.steps, scene.human_start, setup.config.dt_s);
   engine::TrialRenderer renderer(model, scene.render);
   const double t = result.steps[step].t + setup.config.dt_s;
-  engine::WriteFileAtomically(o.out, engine::EncodePng(renderer.Render(view, actors[step], t)));
-  std::printf("wrote %s: %s at t = %.1f s of %.1f s\n", o.out.c_str(), view.Name().c_str(), t,
-              result.tmt_s);
+  for (const engine::FrameView& view : views) {
+    const std::string out = OutFor(o.out, view);
+    engine::WriteFileAtomically(out, engine::EncodePng(renderer.Render(view, actors[step], t)));
+    std::printf("wrote %s: %s at t = %.1f s of %.1f s\n", out.c_str(), view.Name().c_str(), t,
+                result.tmt_s);
+  }
 }
 
 }  // namespace
@@ -57,13 +72,14 @@ void AddRenderCommand(CLI::App& app) {
   auto o = std::make_shared<RenderOptions>();
   CLI::App* cmd = app.add_subcommand("render", "A still of a mesh scene at a time of its run");
   cmd->add_option("scene", o->scene, "Scene with a mesh world")->required();
-  cmd->add_option("--view", o->view, "fpv, chase, side, top or composite")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"fpv", "chase", "side", "top", "composite"}));
+  cmd->add_option("--view", o->view,
+                  "fpv, chase, side, top or composite, or several, comma-separated")
+      ->capture_default_str();
   cmd->add_option("--time", o->time_s, "Seconds into the run (clamped to it)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1e6));
-  cmd->add_option("--out", o->out, "PNG file")->required();
+  cmd->add_option("--out", o->out, "PNG file; {view} in it is replaced by each view's name")
+      ->required();
   AddMessinessOption(cmd, &o->messiness);
   cmd->callback([o] { RenderStill(*o); });
 }

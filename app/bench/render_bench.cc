@@ -1,6 +1,6 @@
 // evacsim bench render: first-person frames along a scripted walk through a
-// mesh scene (the person's route at walking pace), drawn with the chunks the
-// view meets and, in the same run, with every triangle; and the chase view.
+// mesh scene (the person's route, evenly), drawn with the chunks the view
+// meets and, in the same run, with every triangle; and the chase view.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -62,22 +62,27 @@ std::vector<engine::Actors> ScriptedWalk(const engine::TrialSetup& setup, int co
   return walk;
 }
 
-// Frames per second of `view` over the walk (the first frame, which compiles
-// llvmpipe's shaders, is drawn before the clock starts).
-double Fps(engine::TrialRenderer& renderer, engine::View view,
-           const std::vector<engine::Actors>& walk, const RenderBenchOptions& o, bool cull,
-           double* drawn_ratio) {
+// The frames of `view` along the walk, each timed (the first frame, which
+// compiles llvmpipe's shaders, is drawn before): frames per second from the
+// median frame time, and the 95th percentile frame time in ms.
+struct ViewTiming {
+  double fps = 0.0, p95_ms = 0.0, drawn_ratio = 0.0;
+};
+
+ViewTiming TimeView(engine::TrialRenderer& renderer, engine::View view,
+                    const std::vector<engine::Actors>& walk, const RenderBenchOptions& o,
+                    bool cull) {
   engine::RenderStats stats;
   renderer.RenderView(view, walk.front(), o.width, o.height, &stats, cull);
+  std::vector<double> ms;
   double drawn = 0.0;
-  const auto t0 = Clock::now();
   for (const engine::Actors& a : walk) {
+    const auto t0 = Clock::now();
     renderer.RenderView(view, a, o.width, o.height, &stats, cull);
+    ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
     drawn += double(stats.drawn_triangles) / stats.world_triangles;
   }
-  const double s = std::chrono::duration<double>(Clock::now() - t0).count();
-  if (drawn_ratio) *drawn_ratio = drawn / walk.size();
-  return walk.size() / s;
+  return {1000.0 / engine::Median(ms), engine::Percentile(ms, 0.95), drawn / walk.size()};
 }
 
 void RunRenderBench(const RenderBenchOptions& o) {
@@ -88,10 +93,9 @@ void RunRenderBench(const RenderBenchOptions& o) {
   std::fprintf(stderr, "bench render: scene %s, %d frames at %dx%d (%s)\n", o.scene.c_str(),
                o.frames, o.width, o.height, renderer.gl_version().c_str());
   const std::vector<engine::Actors> walk = ScriptedWalk(setup, o.frames);
-  double drawn = 0.0;
-  const double fpv = Fps(renderer, engine::View::kFpv, walk, o, true, &drawn);
-  const double full = Fps(renderer, engine::View::kFpv, walk, o, false, nullptr);
-  const double chase = Fps(renderer, engine::View::kChase, walk, o, true, nullptr);
+  const ViewTiming fpv = TimeView(renderer, engine::View::kFpv, walk, o, true);
+  const ViewTiming full = TimeView(renderer, engine::View::kFpv, walk, o, false);
+  const ViewTiming chase = TimeView(renderer, engine::View::kChase, walk, o, true);
   const nlohmann::ordered_json out = {
       {"bench", "render"},
       {"scene", o.scene},
@@ -100,10 +104,13 @@ void RunRenderBench(const RenderBenchOptions& o) {
       {"height", o.height},
       {"frames", o.frames},
       {"triangles", model.mesh->triangles.size()},
-      {"fpv_fps", fpv},
-      {"full_mesh_fps", full},
-      {"culled_ratio", 1.0 - drawn},
-      {"chase_fps", chase},
+      {"fpv_fps", fpv.fps},
+      {"fpv_p95_ms", fpv.p95_ms},
+      {"full_mesh_fps", full.fps},
+      {"full_mesh_p95_ms", full.p95_ms},
+      {"culled_ratio", 1.0 - fpv.drawn_ratio},
+      {"chase_fps", chase.fps},
+      {"chase_p95_ms", chase.p95_ms},
   };
   std::cout << out.dump() << std::endl;
 }
