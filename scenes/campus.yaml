@@ -61,6 +61,20 @@ messiness: zero  # zero | medium | high
 # The UAV flies at a fixed height (the map is flattened around it).
 uav: {height: 1.8, radius: 0.25}
 
+# The rendered views (evacsim run --video/--frames, evacsim render): the image
+# size, and per view its horizontal field of view (degrees), its distance and
+# height (chase: behind and above the UAV; side: beside and above the pair;
+# top: above the pair), its near and far planes (m), and the height above the
+# person's floor beyond which faces seen from behind are not drawn (the
+# ceiling, for the views from above). These are the defaults.
+render:
+  width: 640
+  height: 480
+  fpv:   {fov_deg: 70.0, distance: 0.0, height: 0.0, near: 0.05, far: 150.0, cut: 1000.0}
+  chase: {fov_deg: 70.0, distance: 3.5, height: 1.0, near: 0.05, far: 150.0, cut: 1000.0}
+  side:  {fov_deg: 55.0, distance: 7.0, height: 6.0, near: 0.1, far: 200.0, cut: 2.4}
+  top:   {fov_deg: 60.0, distance: 0.0, height: 28.0, near: 0.5, far: 200.0, cut: 2.4}
+
 # The exit [x, y] (x to the east, y to the north, metres), 1.2 m inside the
 # exit door in the east wall. The person is out when within 1 m of it.
 goal: [108.5, 20.0]

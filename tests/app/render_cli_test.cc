@@ -45,6 +45,16 @@ TEST(RenderCli, RenderWritesAStillOfTheViewAtTheTime) {
   const cv::Mat still = cv::imread((dir / "still.png").string());
   ASSERT_FALSE(still.empty());
   EXPECT_EQ(still.size(), cv::Size(640, 480));
+  // Drawn in its colours: the UAV's orange body (red over twice the green,
+  // no blue) is in the chase view, which nothing else in the corridor has.
+  int orange = 0;
+  for (int y = 0; y < still.rows; ++y) {
+    for (int x = 0; x < still.cols; ++x) {
+      const cv::Vec3b p = still.at<cv::Vec3b>(y, x);
+      orange += p[2] > 80 && p[2] > 2 * p[1] && p[0] < p[2] / 4 ? 1 : 0;
+    }
+  }
+  EXPECT_GT(orange, 10);
 }
 
 TEST(RenderCli, FramesPerViewAndAVideoOfThem) {

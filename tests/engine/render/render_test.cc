@@ -2,6 +2,7 @@
 // colour, golden images of the campus views, and what they mean (where the
 // UAV is, and when a wall hides it).
 #include <gtest/gtest.h>
+#include <stdlib.h>
 
 #include <cmath>
 #include <memory>
@@ -28,7 +29,7 @@ TriangleMesh Wall(const TriangleMesh::Color& color) {
 }
 
 TEST(RenderContext, IsMesaCoreProfileAndDrawsAPixelInItsColour) {
-  ASSERT_EQ(std::getenv("DISPLAY"), nullptr) << "the image tests run with DISPLAY unset";
+  ::unsetenv("DISPLAY");  // no display at all: OSMesa never touches X
   const OffscreenContext context;
   EXPECT_NE(context.Version().find("Mesa"), std::string::npos) << context.Version();
   EXPECT_NE(context.Version().find("Core Profile"), std::string::npos) << context.Version();
