@@ -36,7 +36,6 @@ class MeshWorld : public World {
   double FloorHeight(const Eigen::Vector2d& p) const override;
   double UavHeight() const override { return uav_z_; }
 
-  const BulletScene& scene() const { return *scene_; }
   const FlatMap& flat() const { return *flat_; }
 
  private:
