@@ -185,7 +185,7 @@ TEST_F(RenderCampus, AWallHidesTheUavWhenBulletsRaySaysItIsHidden) {
 // narrowed to 4 degrees, so that a wall's top (3 m up) falls on the floor it
 // stands on to within 5 cm; each pixel is traced back to that floor.
 TEST_F(RenderCampus, TheTopViewShowsTheWallsWhereTheFlattenedMapHasThem) {
-  const Actors a = At({30.0, 8.0}, 0.0, {32.0, 8.0});
+  const Actors a = At({30.0, 6.2}, 0.0, {32.5, 6.2});  // off the block's centre line
   const int w = 320, h = 240;
   RenderSettings far = scene_->render;
   far.top.height_m = 250.0;
@@ -208,19 +208,20 @@ TEST_F(RenderCampus, TheTopViewShowsTheWallsWhereTheFlattenedMapHasThem) {
     }
     return false;
   };
-  // The floor's pale beige: the walls' tops are grey, the desks brown.
+  // The floor's beige (green about 120, blotches to 150): the walls' tops are lighter (green
+  // about 165), the glass blue, the desks brown.
   const auto floor_pixel = [&](int x, int y) {
     const cv::Vec3b bgr = image.at<cv::Vec3b>(y, x);
     const int warmth = bgr[2] - bgr[0];
-    return warmth >= 8 && warmth <= 45 && bgr[1] < 200;
+    return warmth >= 8 && warmth <= 45 && bgr[1] < 155;
   };
   cv::Mat shown(h, w, CV_8U);  // 1 where the pixel shows something other than floor
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) shown.at<uchar>(y, x) = floor_pixel(x, y) ? 0 : 1;
   }
   int things = 0, things_in_map = 0, walls = 0, walls_shown = 0;
-  for (int y = 6; y < h - 6; ++y) {
-    for (int x = 6; x < w - 6; ++x) {
+  for (int y = 3; y < h - 3; ++y) {
+    for (int x = 3; x < w - 3; ++x) {
       // The pixel's ray, from the near plane to the far one, met with the floor.
       const double nx = (x + 0.5) / w * 2 - 1, ny = 1 - (y + 0.5) / h * 2;
       const Eigen::Vector4d near = inverse * Eigen::Vector4d(nx, ny, -1, 1);
@@ -238,18 +239,16 @@ TEST_F(RenderCampus, TheTopViewShowsTheWallsWhereTheFlattenedMapHasThem) {
       if (shown.at<uchar>(y, x)) ++things, things_in_map += near_obstacle(cell) ? 1 : 0;
       if (grid.at(cell.x(), cell.y()) == guidance::OccupancyGrid::kOccupied) {
         ++walls;
-        walls_shown += cv::countNonZero(shown(cv::Rect(x - 6, y - 6, 13, 13))) > 0 ? 1 : 0;
+        walls_shown += cv::countNonZero(shown(cv::Rect(x - 3, y - 3, 7, 7))) > 0 ? 1 : 0;
       }
     }
   }
   ASSERT_GT(things, 500);
   ASSERT_GT(walls, 500);
   EXPECT_GT(double(things_in_map) / things, 0.9) << things_in_map << " of " << things;
-  // The other way round holds less well: the map's obstacles are grown by
-  // its conservative fill and closing, and some wall tops are not drawn
-  // (their faces are seen from behind above the cut). Measured: two thirds
-  // of the occupied cells show a wall or desk within 0.3 m.
-  EXPECT_GT(double(walls_shown) / walls, 0.6) << walls_shown << " of " << walls;
+  // And every obstacle of the map shows a wall, glass or desk within 3 px
+  // (16 cm: the map's obstacles are grown by its conservative fill).
+  EXPECT_GT(double(walls_shown) / walls, 0.9) << walls_shown << " of " << walls;
 }
 
 }  // namespace
