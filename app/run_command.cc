@@ -76,6 +76,7 @@ void WriteRenderedOutputs(const RunOptions& options, const engine::Scene& scene,
 }
 
 void Run(const RunOptions& options) {
+  const std::vector<engine::FrameView> views = ParseViews(options.views);  // before any output
   engine::SceneOptions scene_options;
   if (options.seed_option->count() > 0) scene_options.seed = options.seed;
   scene_options.messiness = MessinessOption(options.messiness);
@@ -88,6 +89,7 @@ void Run(const RunOptions& options) {
   }
   if (options.solver) scene.guidance.solver = *options.solver;
   options.video_options.Validate();
+  if (!options.frames.empty()) RequireMeshWorld(model, scene.file, "--frames");
   const engine::TrialSetup setup = engine::MakeTrialSetup(scene, model);
   const fs::path out(options.out);
   engine::EnsureWritableDirectory(out);  // before the run, not after it
@@ -97,9 +99,7 @@ void Run(const RunOptions& options) {
     }
     engine::EnsureWritableDirectory(fs::absolute(options.video).parent_path());
   }
-  const std::vector<engine::FrameView> views = ParseViews(options.views);
   if (!options.frames.empty()) {
-    RequireMeshWorld(model, scene.file, "--frames");
     engine::EnsureWritableDirectory(fs::absolute(options.frames).parent_path());
   }
   std::fprintf(stderr, "evacsim run: scene %s seed %llu (method %s, solver %s, out %s)\n",
