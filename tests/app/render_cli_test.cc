@@ -94,4 +94,20 @@ TEST(RenderCli, RenderingA2DSceneIsRefusedInOneLine) {
   EXPECT_FALSE(fs::exists(dir / "x.png"));
 }
 
+TEST(RenderCli, BadFrameOptionsAreRefusedBeforeAnyOutput) {
+  const TempDir dir;
+  const std::string simple = std::string(EVACSIM_SOURCE_DIR) + "/scenes/simple.yaml";
+  for (const std::string& args :
+       {"run " + Quote(simple) + " --frames " + Quote((dir / "f").string()),
+        "run " + Quote(kCorridor) + " --frames " + Quote((dir / "f").string()) +
+            " --views fpv,sideways"}) {
+    SCOPED_TRACE(args);
+    const Output o = Headless(args + " --out " + Quote((dir / "out").string()));
+    EXPECT_NE(o.exit_code, 0);
+    ASSERT_EQ(Lines(o.err).size(), 1u) << o.err;
+    EXPECT_FALSE(fs::exists(dir / "out"));
+    EXPECT_FALSE(fs::exists(dir / "f"));
+  }
+}
+
 }  // namespace
