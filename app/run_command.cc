@@ -121,7 +121,8 @@ void Run(const RunOptions& options) {
   }
   json.update(engine::ToJson(summary));
 
-  // Everything is drawn before the first file is written.
+  // The trajectory's picture is drawn before the first file is written; the
+  // rendered frames and video (mesh worlds) follow.
   const std::string png = engine::EncodePng(engine::DrawTrialPicture(setup, result));
   WriteRenderedOutputs(options, scene, model, setup, result, views);
   engine::WriteFileAtomically(out / "trajectory.csv",

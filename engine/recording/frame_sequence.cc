@@ -43,7 +43,10 @@ void ReplaceDirectory(const fs::path& built, const fs::path& target) {
 
 void WriteFrameSequences(TrialRenderer& renderer, const std::vector<Actors>& actors,
                          const std::vector<double>& times, const std::vector<FrameView>& views,
-                         const fs::path& dir, std::ostream* progress) {
+                         const fs::path& target, std::ostream* progress) {
+  // "frames/" names the folder "frames": its siblings are frames.partial and frames.old.
+  fs::path dir = target.lexically_normal();
+  if (!dir.has_filename()) dir = dir.parent_path();
   const fs::path built = dir.string() + ".partial";
   std::error_code ec;
   fs::remove_all(built, ec);

@@ -1,11 +1,15 @@
 #include "engine/render/camera.h"
 
 #include <cmath>
+#include <stdexcept>
 
 namespace evacsim::engine {
 
 Eigen::Matrix4f Camera::View() const {
   const Eigen::Vector3d f = (target - eye).normalized();
+  if (!((target - eye).norm() > 1e-9) || !(f.cross(up).norm() > 1e-9)) {
+    throw std::invalid_argument("camera: the eye is on its target or looks along its up vector");
+  }
   const Eigen::Vector3d s = f.cross(up).normalized();
   const Eigen::Vector3d u = s.cross(f);
   Eigen::Matrix4d m = Eigen::Matrix4d::Identity();

@@ -1,5 +1,5 @@
-// A pinhole (or, looking straight down, orthographic) camera in the world
-// frame, its matrices, its frustum, and where it sees a point.
+// A pinhole camera in the world frame, its matrices, its frustum, and where
+// it sees a point.
 #pragma once
 
 #include <Eigen/Core>
@@ -16,8 +16,8 @@ struct Camera {
   double fov_x_deg = 70.0;  // horizontal field of view
   double near_m = 0.05;
   double far_m = 200.0;
-  // Nothing above this height is drawn: the views from above see into the
-  // building through its ceiling.
+  // Above this height, faces seen from behind are not drawn: the views from
+  // above see into the building through its ceiling (whose faces point down).
   double cut_z = 1e30;
 
   Eigen::Matrix4f View() const;

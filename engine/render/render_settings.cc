@@ -55,6 +55,10 @@ void RenderSettings::Validate() const {
     CheckParameter(name + ".height", c.height_m, c.height_m > -100.0 && c.height_m < 1000.0);
     CheckParameter(name + ".cut", c.cut_m, c.cut_m > 0.0);
   }
+  // A camera on its target, or looking straight down its up vector, has no view.
+  CheckParameter("render.chase.distance", chase.distance_m, chase.distance_m > 0.0);
+  CheckParameter("render.side.distance", side.distance_m, side.distance_m > 0.0);
+  CheckParameter("render.top.height", top.height_m, top.height_m > 0.0);
 }
 
 }  // namespace evacsim::engine

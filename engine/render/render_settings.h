@@ -16,7 +16,7 @@ struct ViewCamera {
   double height_m;    // chase and side: above the UAV / the pair; top: above the pair
   double near_m;
   double far_m;
-  double cut_m;       // nothing higher than this above the person's floor is drawn
+  double cut_m;  // above the person's floor by this, faces seen from behind are not drawn
 };
 
 struct RenderSettings {

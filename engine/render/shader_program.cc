@@ -60,7 +60,13 @@ unsigned Compile(unsigned type, const char* source) {
 
 ShaderProgram::ShaderProgram() {
   const unsigned vertex = Compile(GL_VERTEX_SHADER, kVertex);
-  const unsigned fragment = Compile(GL_FRAGMENT_SHADER, kFragment);
+  unsigned fragment = 0;
+  try {
+    fragment = Compile(GL_FRAGMENT_SHADER, kFragment);
+  } catch (...) {
+    glDeleteShader(vertex);
+    throw;
+  }
   program_ = glCreateProgram();
   glAttachShader(program_, vertex);
   glAttachShader(program_, fragment);
@@ -69,7 +75,10 @@ ShaderProgram::ShaderProgram() {
   glDeleteShader(fragment);
   int ok = 0;
   glGetProgramiv(program_, GL_LINK_STATUS, &ok);
-  if (!ok) throw RenderError("shader program does not link");
+  if (!ok) {
+    glDeleteProgram(program_);
+    throw RenderError("shader program does not link");
+  }
   view_projection_ = glGetUniformLocation(program_, "view_projection");
   model_ = glGetUniformLocation(program_, "model");
   cut_z_ = glGetUniformLocation(program_, "cut_z");

@@ -16,7 +16,7 @@ class ShaderProgram {
 
   void Use() const;
   void SetTransform(const Eigen::Matrix4f& view_projection, const Eigen::Matrix4f& model) const;
-  // Nothing above this height is drawn.
+  // Above this height, faces seen from behind are not drawn.
   void SetCut(float z) const;
 
  private:

@@ -36,7 +36,7 @@ std::vector<T> ReadList(const YamlReader& r, const Field& f, const std::string& 
 
 void ReadSceneMesh(const YamlReader& r, const Field& mesh, SceneMesh* out) {
   r.CheckMap(mesh, "world.mesh",
-             {"file", "up", "units_to_meters", "cell", "height_band", "bounds"});
+             {"file", "up", "units_to_meters", "cell", "height_band", "bounds", "missing_floor"});
   const Field file = r.Required(mesh, "file", "world.mesh");
   out->file = r.String(file, "world.mesh.file");
   if (out->file.empty()) r.Fail(file.line, "'world.mesh.file' must be the path of a mesh file");

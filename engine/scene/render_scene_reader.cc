@@ -1,5 +1,6 @@
 #include "engine/scene/render_scene_reader.h"
 
+#include <stdexcept>
 #include <string>
 
 namespace evacsim::engine {
@@ -20,6 +21,8 @@ void ReadCamera(const YamlReader& r, const Field& f, const std::string& where, V
       "near", "in (0, 100)", [](double v) { return v > 0.0 && v < 100.0; }, &c->near_m);
   number(
       "far", "in (0, 10000]", [](double v) { return v > 0.0 && v <= 10000.0; }, &c->far_m);
+  number(
+      "cut", "> 0", [](double v) { return v > 0.0; }, &c->cut_m);
   if (!(c->far_m > c->near_m)) r.Fail(f.line, "'" + where + ".far' must be beyond its near");
 }
 
@@ -42,6 +45,11 @@ void ReadRenderSettings(const YamlReader& r, const Field& render, RenderSettings
     if (const Field f = YamlReader::Get(render, ToString(v))) {
       ReadCamera(r, f, std::string("render.") + ToString(v), &out->camera(v));
     }
+  }
+  try {
+    out->Validate();
+  } catch (const std::invalid_argument& e) {
+    r.Fail(render.line, e.what());
   }
 }
 

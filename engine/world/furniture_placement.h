@@ -33,7 +33,8 @@ struct FurnitureLayout {
 
 // The pieces for `level`, each standing on `floor_z(x, y)`, in free cells of
 // `bare` (the flattened building without furniture). The same layout, level,
-// grid and seed give the same pieces. High closes two blocks drawn from the
+// grid and seed give the same pieces with the same standard library (the
+// distributions are libstdc++'s). High closes two blocks drawn from the
 // seed (layout.blocks needs at least two).
 std::vector<FurnitureBox> PlaceFurniture(
     const FurnitureLayout& layout, Messiness level, std::uint64_t seed,

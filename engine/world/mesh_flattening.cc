@@ -242,6 +242,34 @@ struct Masks {
 
 // Each triangle's part in the obstacle band marks the cells under it
 // occupied, its part at floor level marks them floor.
+// The part of t over `area` in the plane, as a fan of triangles: a ground
+// plane kilometres wide is split only where the map is, not all over.
+std::vector<Triangle3d> ClipToArea(const Triangle3d& t, const Eigen::AlignedBox2d& area) {
+  Eigen::AlignedBox2d box;
+  for (const Eigen::Vector3d& v : t) box.extend(v.head<2>());
+  if (!box.intersects(area)) return {};
+  if (area.contains(box)) return {t};
+  std::vector<Eigen::Vector3d> poly(t.begin(), t.end());
+  for (int axis = 0; axis < 2; ++axis) {
+    for (const double sign : {1.0, -1.0}) {
+      const double bound = sign > 0 ? area.min()[axis] : area.max()[axis];
+      std::vector<Eigen::Vector3d> out;
+      for (std::size_t i = 0; i < poly.size(); ++i) {
+        const Eigen::Vector3d& a = poly[i];
+        const Eigen::Vector3d& b = poly[(i + 1) % poly.size()];
+        const double da = sign * (a[axis] - bound), db = sign * (b[axis] - bound);
+        if (da >= 0) out.push_back(a);
+        if ((da >= 0) != (db >= 0)) out.push_back(a + (b - a) * (da / (da - db)));
+      }
+      poly = std::move(out);
+      if (poly.size() < 3) return {};
+    }
+  }
+  std::vector<Triangle3d> fan;
+  for (std::size_t i = 1; i + 1 < poly.size(); ++i) fan.push_back({poly[0], poly[i], poly[i + 1]});
+  return fan;
+}
+
 void SliceTriangles(const std::vector<Triangle3d>& triangles, const CellFloor& floor,
                     const GridShape& grid, const FlattenParams& params, Masks* masks) {
   const double max_edge = std::max(params.floor.tile_m, params.cell_m);
@@ -252,7 +280,11 @@ void SliceTriangles(const std::vector<Triangle3d>& triangles, const CellFloor& f
     FillConservative(ClipHeight(ClipHeight(p, -kFloorDepthM, true), params.band_low_m, false), grid,
                      &masks->floor);
   };
-  for (const Triangle3d& t : triangles) SplitByXyEdge(t, max_edge, slice);
+  const Eigen::AlignedBox2d area(
+      grid.origin, grid.origin + grid.cell_m * Eigen::Vector2d(grid.width, grid.height));
+  for (const Triangle3d& t : triangles) {
+    for (const Triangle3d& part : ClipToArea(t, area)) SplitByXyEdge(part, max_edge, slice);
+  }
 }
 
 // A box whose height range meets the band marks its footprint occupied.

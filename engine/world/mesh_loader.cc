@@ -40,7 +40,8 @@ std::optional<Axis> DeclaredUp(const fs::path& path, const aiScene& scene) {
     const std::size_t at = head.find("<up_axis>");
     if (at == std::string::npos) return Axis::kY;  // Collada's default
     Axis axis = Axis::kY;
-    ParseAxis(head.substr(at + 9, 1), &axis);
+    const std::size_t letter = head.find_first_not_of(" \t\r\n", at + 9);
+    if (letter != std::string::npos) ParseAxis(head.substr(letter, 1), &axis);
     return axis;
   }
   int up = -1;

@@ -60,7 +60,7 @@ int UpAxisOf(const std::array<double, 3>& level_area, const std::vector<Facet>& 
   std::sort(sorted.begin(), sorted.end());
   const int strongest =
       static_cast<int>(std::max_element(level_area.begin(), level_area.end()) - level_area.begin());
-  *decisive = sorted[2] >= 2.0 * sorted[1];
+  *decisive = sorted[2] > 0.0 && sorted[2] >= 2.0 * sorted[1];
   if (*decisive || facets.empty()) return strongest;
   std::array<double, 3> extents{};
   double total = 0.0;

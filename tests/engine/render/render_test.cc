@@ -16,9 +16,33 @@
 #include "engine/scene/scene.h"
 #include "tests/engine/render/golden.h"
 #include "tests/engine/world/mesh_files.h"
+#include "tests/temp_dir.h"
 
 namespace evacsim::engine {
 namespace {
+
+TEST(RenderSettings, TheSceneSetsEveryCameraFieldAndRefusesACameraWithoutAView) {
+  const std::string rooms = std::string(EVACSIM_SOURCE_DIR) + "/scenes/corridor_l.yaml";
+  const std::string text = testing::ReadText(rooms);
+  const auto with = [&](const std::string& render) {
+    return ParseScene(text + "render: " + render + "\n", rooms).render;
+  };
+  const RenderSettings r = with(
+      "{width: 320, height: 200, top: {fov_deg: 40, distance: 1, height: 12, near: 0.2, "
+      "far: 90, cut: 3.5}}");
+  EXPECT_EQ(r.width, 320);
+  EXPECT_EQ(r.height, 200);
+  EXPECT_EQ(r.top.fov_deg, 40.0);
+  EXPECT_EQ(r.top.distance_m, 1.0);
+  EXPECT_EQ(r.top.height_m, 12.0);
+  EXPECT_EQ(r.top.near_m, 0.2);
+  EXPECT_EQ(r.top.far_m, 90.0);
+  EXPECT_EQ(r.top.cut_m, 3.5);
+  EXPECT_THROW(with("{chase: {distance: 0}}"), SceneError);  // on the UAV, looking down
+  EXPECT_THROW(with("{top: {height: 0}}"), SceneError);
+  EXPECT_THROW(with("{width: 641}"), SceneError);
+  EXPECT_THROW(with("{fpv: {zoom: 2}}"), SceneError);
+}
 
 // A wall of one colour across x = 5, facing the camera at the origin.
 TriangleMesh Wall(const TriangleMesh::Color& color) {

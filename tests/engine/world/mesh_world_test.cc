@@ -113,6 +113,24 @@ TEST(MeshWorld, StrayGeometryIsLeftOutOfTheMapWithAWarning) {
   EXPECT_TRUE(given.warnings.empty());
 }
 
+// missing_floor: a model without a floor (only walls) is walkable when told
+// so, and unknown when told that; auto takes the first, as under half of it
+// has a floor.
+TEST(MeshWorld, MissingFloorSaysWhatACellWithoutFloorIs) {
+  const TempDir dir;
+  TriangleMesh walls = testing::TwoRooms();
+  walls.triangles.erase(walls.triangles.begin(), walls.triangles.begin() + 12);  // no slab
+  testing::WriteText(dir / "walls.obj", testing::ObjText(walls));
+  const auto free_cells = [&](const std::string& policy) {
+    const WorldModel m = WorldOf("world: {mesh: {file: walls.obj" + policy + "}}", dir / "s.yaml");
+    return Count(*m.grid, OccupancyGrid::kFree);
+  };
+  EXPECT_GT(free_cells(""), 8000u);
+  EXPECT_EQ(free_cells(", missing_floor: free"), free_cells(""));
+  EXPECT_THROW(free_cells(", missing_floor: unknown"), SceneError);  // nothing left to walk on
+  EXPECT_THROW(free_cells(", missing_floor: sometimes"), SceneError);
+}
+
 TEST(MeshWorldSharedData, TheOfficeFlattensIntoWallsWithARouteFromTheHallToTheLobby) {
   const auto office = testing::SharedData("meshes/osrf_first_office.dae");
   EVACSIM_REQUIRE_SHARED_DATA(office);
