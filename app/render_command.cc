@@ -51,12 +51,12 @@ void RenderStill(const RenderOptions& o) {
     engine::EnsureWritableDirectory(fs::absolute(out).parent_path());
   }
   const engine::TrialSetup setup = engine::MakeTrialSetup(scene, model);
+  engine::TrialRenderer renderer(model, scene.render);  // before the run: fails at once
   const engine::TrialResult result = engine::RunSetupTrial(setup);
   const int step = engine::StepAt(result.steps, o.time_s - setup.config.dt_s);
   if (step < 0) throw std::runtime_error(scene.file + ": the trial has no steps");
   const std::vector<engine::Actors> actors =
       engine::TrialActors(result.steps, scene.human_start, setup.config.dt_s);
-  engine::TrialRenderer renderer(model, scene.render);
   const double t = result.steps[step].t + setup.config.dt_s;
   for (const engine::FrameView& view : views) {
     const std::string out = OutFor(o.out, view);

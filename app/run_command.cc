@@ -51,27 +51,26 @@ std::string Percent(const std::optional<double>& v) {
 
 // The frames and the video: rendered views of a mesh world (the composite
 // for the video), the top-down map video of a 2D one.
+// `renderer` is null unless a mesh world's frames or video were asked for.
 void WriteRenderedOutputs(const RunOptions& options, const engine::Scene& scene,
-                          const engine::WorldModel& model, const engine::TrialSetup& setup,
-                          const engine::TrialResult& result,
-                          const std::vector<engine::FrameView>& views) {
-  if (!model.mesh) {
+                          const engine::TrialSetup& setup, const engine::TrialResult& result,
+                          const std::vector<engine::FrameView>& views,
+                          engine::TrialRenderer* renderer) {
+  if (!renderer) {
     if (!options.video.empty()) {
       engine::WriteTrialVideo(setup, result, options.video, options.video_options);
     }
     return;
   }
-  if (options.frames.empty() && options.video.empty()) return;
-  engine::TrialRenderer renderer(model, scene.render);
   const std::vector<engine::Actors> actors =
       engine::TrialActors(result.steps, scene.human_start, setup.config.dt_s);
   const std::vector<double> times = StepTimes(result.steps, setup.config.dt_s);
   if (!options.frames.empty()) {
-    engine::WriteFrameSequences(renderer, actors, times, views, options.frames, &std::cerr);
+    engine::WriteFrameSequences(*renderer, actors, times, views, options.frames, &std::cerr);
   }
   if (!options.video.empty()) {
     const double fps = options.video_options.speed / setup.config.dt_s;
-    engine::WriteCompositeVideo(renderer, actors, times, options.video, fps, &std::cerr);
+    engine::WriteCompositeVideo(*renderer, actors, times, options.video, fps, &std::cerr);
   }
 }
 
@@ -107,6 +106,11 @@ void Run(const RunOptions& options) {
                engine::ToString(scene.guidance.method), engine::ToString(scene.guidance.solver),
                out.string().c_str());
 
+  // The off-screen context before the run: a missing OSMesa fails at once.
+  std::unique_ptr<engine::TrialRenderer> renderer;
+  if (model.mesh && (!options.frames.empty() || !options.video.empty())) {
+    renderer = std::make_unique<engine::TrialRenderer>(model, scene.render);
+  }
   const engine::TrialResult result = engine::RunSetupTrial(setup);
   const engine::TrialSummary summary = engine::Summarize(setup, result);
   nlohmann::ordered_json json;
@@ -124,7 +128,7 @@ void Run(const RunOptions& options) {
   // The trajectory's picture is drawn before the first file is written; the
   // rendered frames and video (mesh worlds) follow.
   const std::string png = engine::EncodePng(engine::DrawTrialPicture(setup, result));
-  WriteRenderedOutputs(options, scene, model, setup, result, views);
+  WriteRenderedOutputs(options, scene, setup, result, views, renderer.get());
   engine::WriteFileAtomically(out / "trajectory.csv",
                               engine::FormatTrajectoryCsv(result.steps, setup.config.dt_s));
   engine::WriteFileAtomically(out / "trajectory.png", png);
