@@ -1,7 +1,9 @@
 // The one error a mesh file gets: "FILE: problem", one line.
 #pragma once
 
+#include <filesystem>
 #include <stdexcept>
+#include <string>
 
 namespace evacsim::engine {
 
@@ -9,5 +11,10 @@ class MeshError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+[[noreturn]] inline void ThrowMeshError(const std::filesystem::path& file,
+                                        const std::string& problem) {
+  throw MeshError(file.string() + ": " + problem);
+}
 
 }  // namespace evacsim::engine

@@ -18,13 +18,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-[[noreturn]] void Fail(const fs::path& path, const std::string& problem) {
-  throw MeshError(path.string() + ": " + problem);
-}
-
 std::string ReadBytes(const fs::path& path, std::uintmax_t offset, std::size_t count) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) Fail(path, "cannot open the mesh file");
+  if (!in) ThrowMeshError(path, "cannot open the mesh file");
   in.seekg(static_cast<std::streamoff>(offset));
   std::string bytes(count, '\0');
   in.read(bytes.data(), static_cast<std::streamsize>(count));
@@ -42,9 +38,9 @@ void CheckCount(const fs::path& path, std::uint64_t count, const char* what,
                 bool vertices = false) {
   const std::uint64_t limit = vertices ? 3 * kMaxMeshTriangles : kMaxMeshTriangles;
   if (count > limit) {
-    Fail(path, "declares " + std::to_string(count) + " " + what + ", over the limit of " +
-                   std::to_string(limit) +
-                   (vertices ? " (3 x kMaxMeshTriangles)" : " (kMaxMeshTriangles)"));
+    ThrowMeshError(path, "declares " + std::to_string(count) + " " + what + ", over the limit of " +
+                             std::to_string(limit) +
+                             (vertices ? " (3 x kMaxMeshTriangles)" : " (kMaxMeshTriangles)"));
   }
 }
 
@@ -64,7 +60,7 @@ void CheckPly(const fs::path& path, std::uintmax_t size) {
   const std::string head = ReadBytes(path, 0, std::min<std::uintmax_t>(size, 1 << 16));
   const std::size_t end = head.find("end_header");
   if (head.rfind("ply", 0) != 0 || end == std::string::npos) {
-    Fail(path, "not a PLY file: no 'ply ... end_header' header in its first 64 KiB");
+    ThrowMeshError(path, "not a PLY file: no 'ply ... end_header' header in its first 64 KiB");
   }
   const std::size_t body = head.find('\n', end);
   const std::uintmax_t available = body == std::string::npos ? 0 : size - (body + 1);
@@ -90,7 +86,8 @@ void CheckPly(const fs::path& path, std::uintmax_t size) {
       words >> e.name >> count;
       if (count.empty() || count.find_first_not_of("0123456789") != std::string::npos ||
           count.size() > 19) {
-        Fail(path, "PLY element '" + e.name + "' has a bad count '" + count.substr(0, 20) + "'");
+        ThrowMeshError(
+            path, "PLY element '" + e.name + "' has a bad count '" + count.substr(0, 20) + "'");
       }
       e.count = std::stoull(count);
       elements.push_back(e);
@@ -108,9 +105,9 @@ void CheckPly(const fs::path& path, std::uintmax_t size) {
     if (e.name == "face") CheckCount(path, e.count, "faces");
     if (e.name == "vertex") CheckCount(path, e.count, "vertices", true);
     if (needed > available) {
-      Fail(path, "PLY header declares " + std::to_string(e.count) + " " + e.name +
-                     " elements, more than its " + std::to_string(available) +
-                     " bytes of data can hold");
+      ThrowMeshError(path, "PLY header declares " + std::to_string(e.count) + " " + e.name +
+                               " elements, more than its " + std::to_string(available) +
+                               " bytes of data can hold");
     }
   }
 }
@@ -124,8 +121,8 @@ void CheckStl(const fs::path& path, std::uintmax_t size) {
   std::memcpy(&count, head.data() + 80, 4);
   CheckCount(path, count, "triangles");
   if (84 + 50ull * count > size) {
-    Fail(path, "binary STL declares " + std::to_string(count) + " triangles, more than its " +
-                   std::to_string(size) + " bytes hold");
+    ThrowMeshError(path, "binary STL declares " + std::to_string(count) +
+                             " triangles, more than its " + std::to_string(size) + " bytes hold");
   }
 }
 
@@ -137,8 +134,8 @@ void CheckOff(const fs::path& path, std::uintmax_t size) {
   if (!words) return;  // assimp reports the malformed header
   CheckCount(path, static_cast<std::uint64_t>(std::max<long double>(faces, 0)), "faces");
   if (vertices * 6 + faces * 4 > size) {
-    Fail(path, "OFF header declares more vertices and faces than its " + std::to_string(size) +
-                   " bytes hold");
+    ThrowMeshError(path, "OFF header declares more vertices and faces than its " +
+                             std::to_string(size) + " bytes hold");
   }
 }
 
@@ -162,15 +159,16 @@ void CheckCollada(const fs::path& path, std::uintmax_t size) {
       if (at + 7 + 24 > window.size() && done < size) break;  // read on, then count it
       const long double n = std::strtold(window.c_str() + at + 7, nullptr);
       if (n > size) {
-        Fail(path, "Collada declares count=\"" + window.substr(at + 7, 20).substr(0, 20) +
-                       "\", more values than its " + std::to_string(size) + " bytes hold");
+        ThrowMeshError(path, "Collada declares count=\"" + window.substr(at + 7, 20).substr(0, 20) +
+                                 "\", more values than its " + std::to_string(size) +
+                                 " bytes hold");
       }
       total += n;
       window[at] = '_';  // counted
     }
     if (total > 4.0L * size) {
-      Fail(path, "Collada declares more values in its count= attributes than its " +
-                     std::to_string(size) + " bytes hold");
+      ThrowMeshError(path, "Collada declares more values in its count= attributes than its " +
+                               std::to_string(size) + " bytes hold");
     }
     if (window.size() > kOverlap) window.erase(0, window.size() - kOverlap);
   }
@@ -192,15 +190,16 @@ void CheckGltfJson(const fs::path& path, const nlohmann::json& doc, std::uintmax
   for (const auto& b : doc.value("buffers", nlohmann::json::array())) {
     const long double declared = b.value("byteLength", 0.0L);
     if (declared > GltfBufferBytes(path, b, glb_bin)) {
-      Fail(path, "glTF buffer declares " + std::to_string(static_cast<double>(declared)) +
-                     " bytes, more than its data holds");
+      ThrowMeshError(path, "glTF buffer declares " + std::to_string(static_cast<double>(declared)) +
+                               " bytes, more than its data holds");
     }
     buffers.push_back(declared);
   }
   for (const auto& v : doc.value("bufferViews", nlohmann::json::array())) {
     const std::size_t b = v.value("buffer", std::size_t{0});
     const long double end = v.value("byteOffset", 0.0L) + v.value("byteLength", 0.0L);
-    if (b >= buffers.size() || end > buffers[b]) Fail(path, "glTF bufferView outside its buffer");
+    if (b >= buffers.size() || end > buffers[b])
+      ThrowMeshError(path, "glTF bufferView outside its buffer");
     views.push_back(v.value("byteLength", 0.0L));
   }
   static const std::map<std::string, int> components = {
@@ -213,8 +212,8 @@ void CheckGltfJson(const fs::path& path, const nlohmann::json& doc, std::uintmax
     const long double bytes = count * (n == components.end() ? 1 : n->second);
     const std::size_t view = a.value("bufferView", views.size());
     if (view < views.size() && bytes > views[view]) {
-      Fail(path, "glTF accessor declares " + std::to_string(static_cast<double>(count)) +
-                     " elements, more than its bufferView holds");
+      ThrowMeshError(path, "glTF accessor declares " + std::to_string(static_cast<double>(count)) +
+                               " elements, more than its bufferView holds");
     }
   }
 }
@@ -222,19 +221,21 @@ void CheckGltfJson(const fs::path& path, const nlohmann::json& doc, std::uintmax
 void CheckGltf(const fs::path& path, std::uintmax_t size, bool binary) {
   try {
     if (!binary) {
-      if (size > (64u << 20)) Fail(path, "glTF JSON over 64 MiB; use binary glTF (.glb)");
+      if (size > (64u << 20)) ThrowMeshError(path, "glTF JSON over 64 MiB; use binary glTF (.glb)");
       CheckGltfJson(path, nlohmann::json::parse(ReadBytes(path, 0, size)), 0);
       return;
     }
     const std::string head = ReadBytes(path, 0, 20);
-    if (head.size() < 20 || head.compare(0, 4, "glTF") != 0) Fail(path, "not a binary glTF file");
+    if (head.size() < 20 || head.compare(0, 4, "glTF") != 0)
+      ThrowMeshError(path, "not a binary glTF file");
     std::uint32_t json_len = 0;
     std::memcpy(&json_len, head.data() + 12, 4);
-    if (20ull + json_len > size) Fail(path, "binary glTF's JSON chunk runs past the file's end");
+    if (20ull + json_len > size)
+      ThrowMeshError(path, "binary glTF's JSON chunk runs past the file's end");
     const std::uintmax_t bin = size - 20 - json_len;
     CheckGltfJson(path, nlohmann::json::parse(ReadBytes(path, 20, json_len)), bin);
   } catch (const nlohmann::json::exception& e) {
-    Fail(path, std::string("malformed glTF JSON: ") + e.what());
+    ThrowMeshError(path, std::string("malformed glTF JSON: ") + e.what());
   }
 }
 
@@ -243,14 +244,16 @@ void CheckGltf(const fs::path& path, std::uintmax_t size, bool binary) {
 void CheckMeshFile(const fs::path& path) {
   std::error_code ec;
   const fs::file_status status = fs::status(path, ec);
-  if (!fs::exists(status)) Fail(path, "no such mesh file");
-  if (!fs::is_regular_file(status)) Fail(path, "not a regular file (a folder, FIFO or device)");
+  if (!fs::exists(status)) ThrowMeshError(path, "no such mesh file");
+  if (!fs::is_regular_file(status))
+    ThrowMeshError(path, "not a regular file (a folder, FIFO or device)");
   const std::uintmax_t size = fs::file_size(path, ec);
-  if (ec) Fail(path, "cannot read the mesh file: " + ec.message());
-  if (size == 0) Fail(path, "the mesh file is empty");
+  if (ec) ThrowMeshError(path, "cannot read the mesh file: " + ec.message());
+  if (size == 0) ThrowMeshError(path, "the mesh file is empty");
   if (size > kMaxMeshFileBytes) {
-    Fail(path, "the mesh file has " + std::to_string(size) + " bytes, over the limit of " +
-                   std::to_string(kMaxMeshFileBytes) + " (kMaxMeshFileBytes)");
+    ThrowMeshError(path, "the mesh file has " + std::to_string(size) +
+                             " bytes, over the limit of " + std::to_string(kMaxMeshFileBytes) +
+                             " (kMaxMeshFileBytes)");
   }
   // By content as well as by name: assimp also reads a PLY named .txt.
   const std::string ext = Lower(path.extension().string());

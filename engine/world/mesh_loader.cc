@@ -18,10 +18,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-[[noreturn]] void Fail(const fs::path& path, const std::string& problem) {
-  throw MeshError(path.string() + ": " + problem);
-}
-
 std::string FirstLine(std::string text, std::size_t max_chars = 200) {
   text = text.substr(0, text.find_first_of("\r\n"));
   return text.size() > max_chars ? text.substr(0, max_chars) + "..." : text;
@@ -79,7 +75,7 @@ struct Collector {
       const aiVector3D v = transform * mesh.mVertices[i];
       const Eigen::Vector3f p = scale * Eigen::Vector3f(v.x, v.y, v.z);
       if (!p.allFinite()) {
-        Fail(path, "vertex " + std::to_string(base + i) + " is not finite (NaN or inf)");
+        ThrowMeshError(path, "vertex " + std::to_string(base + i) + " is not finite (NaN or inf)");
       }
       out.mesh.vertices.push_back(p);
       out.mesh.colors.push_back(mesh.HasVertexColors(0) ? ToColor(mesh.mColors[0][i]) : flat);
@@ -106,7 +102,7 @@ struct Collector {
   }
 
   void AddNode(const aiNode& node, const aiMatrix4x4& parent, int depth) {
-    if (depth > 256) Fail(path, "the node hierarchy is over 256 levels deep");
+    if (depth > 256) ThrowMeshError(path, "the node hierarchy is over 256 levels deep");
     const aiMatrix4x4 transform = parent * node.mTransformation;
     for (unsigned m = 0; m < node.mNumMeshes; ++m) {
       if (node.mMeshes[m] < scene.mNumMeshes) AddMesh(*scene.mMeshes[node.mMeshes[m]], transform);
@@ -145,7 +141,7 @@ void ChooseUp(const fs::path& path, const aiScene& scene, const MeshLoadOptions&
 
 LoadedMesh LoadMesh(const fs::path& file, const MeshLoadOptions& options) {
   if (!(options.units_to_meters > 0.0) || !std::isfinite(options.units_to_meters)) {
-    Fail(file, "units_to_meters must be a positive number");
+    ThrowMeshError(file, "units_to_meters must be a positive number");
   }
   CheckMeshFile(file);
   Assimp::Importer importer;
@@ -155,21 +151,21 @@ LoadedMesh LoadMesh(const fs::path& file, const MeshLoadOptions& options) {
   const aiScene* scene =
       importer.ReadFile(file.string(), aiProcess_Triangulate | aiProcess_SortByPType);
   if (!scene || !scene->mRootNode) {
-    Fail(file, "cannot read the mesh: " + FirstLine(importer.GetErrorString()));
+    ThrowMeshError(file, "cannot read the mesh: " + FirstLine(importer.GetErrorString()));
   }
   Collector collector{file, *scene, static_cast<float>(options.units_to_meters), {}};
   collector.AddNode(*scene->mRootNode, aiMatrix4x4(), 0);
   LoadedMesh loaded = std::move(collector.out);
   if (loaded.mesh.triangles.empty()) {
-    Fail(file,
-         loaded.dropped_degenerate > 0
-             ? "no triangles: all " + std::to_string(loaded.dropped_degenerate) + " are degenerate"
-             : "the mesh has no triangles");
+    ThrowMeshError(file, loaded.dropped_degenerate > 0
+                             ? "no triangles: all " + std::to_string(loaded.dropped_degenerate) +
+                                   " are degenerate"
+                             : "the mesh has no triangles");
   }
   if (loaded.mesh.triangles.size() > kMaxMeshTriangles) {
-    Fail(file, "has " + std::to_string(loaded.mesh.triangles.size()) +
-                   " triangles, over the limit of " + std::to_string(kMaxMeshTriangles) +
-                   " (kMaxMeshTriangles)");
+    ThrowMeshError(file, "has " + std::to_string(loaded.mesh.triangles.size()) +
+                             " triangles, over the limit of " + std::to_string(kMaxMeshTriangles) +
+                             " (kMaxMeshTriangles)");
   }
   ChooseUp(file, *scene, options, &loaded);
   return loaded;
