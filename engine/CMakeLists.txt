@@ -4,6 +4,7 @@
 add_subdirectory(common)
 add_subdirectory(world)
 add_subdirectory(maps)
+add_subdirectory(perception)
 add_subdirectory(humans)
 add_subdirectory(render)
 add_subdirectory(sim)

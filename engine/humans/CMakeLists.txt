@@ -1,5 +1,7 @@
-# The people being guided, behind the Human interface the trial loop talks to.
+# The people being guided, behind the Human interface the trial loop talks to,
+# and how they perceive the UAV (UavSight).
 evacsim_library(evacsim_humans engine/humans
   cone_human.cc
+  cone_sight.cc
   handoff_follower.cc)
 target_link_libraries(evacsim_humans PUBLIC evacsim_common evacsim_world)

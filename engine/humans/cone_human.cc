@@ -18,22 +18,16 @@ void ConeHumanParams::Validate() const {
 }
 
 ConeHuman::ConeHuman(const ConeHumanParams& params, const Pose2& start, const World& world)
-    : params_(params), world_(world), pose_(start) {
+    : params_(params), world_(world), sight_(params.fov_deg, params.range_m, world), pose_(start) {
   params_.Validate();
 }
 
 bool ConeHuman::Sees(const Eigen::Vector2d& target) const {
-  const Eigen::Vector2d d = target - pose_.position;
-  const double dist = d.norm();
-  if (dist > params_.range_m) return false;
-  if (dist > 1e-9) {
-    const double bearing = WrapAngle(Heading(d) - pose_.yaw);
-    if (std::abs(bearing) > 0.5 * DegToRad(params_.fov_deg)) return false;
-  }
-  return world_.LineOfSight(pose_.position, target);
+  return sight_.Percept(pose_, Pose2{target, 0.0}).seen;
 }
 
-void ConeHuman::Step(const Eigen::Vector2d& agent, double dt) {
+void ConeHuman::Step(const Pose2& uav, double dt) {
+  const Eigen::Vector2d& agent = uav.position;
   saw_ = Sees(agent);
   if (!saw_) {
     pose_.yaw = WrapAngle(pose_.yaw + scan_sign_ * params_.scan_rate_rps * dt);

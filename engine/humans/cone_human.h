@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 
 #include "engine/common/pose2.h"
+#include "engine/humans/cone_sight.h"
 #include "engine/humans/human.h"
 #include "engine/world/world.h"
 
@@ -30,7 +31,7 @@ class ConeHuman : public Human {
   // In the cone (angle and range) and not occluded.
   bool Sees(const Eigen::Vector2d& target) const;
   // One step of dt seconds. A step into occupied space is not taken.
-  void Step(const Eigen::Vector2d& agent, double dt) override;
+  void Step(const Pose2& agent, double dt) override;
 
   const Pose2& pose() const override { return pose_; }
   bool saw_agent() const override { return saw_; }
@@ -38,6 +39,7 @@ class ConeHuman : public Human {
  private:
   ConeHumanParams params_;
   const World& world_;
+  ConeSight sight_;
   Pose2 pose_;
   bool saw_ = false;
   double scan_sign_ = 1.0;  // turn toward where the agent was last seen

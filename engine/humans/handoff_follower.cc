@@ -56,7 +56,7 @@ HandoffFollower::HandoffFollower(const HandoffFollowerParams& params,
       noise_(0.0, params.noise_sigma_m),
       pose_{path.front(), 0.0} {}
 
-void HandoffFollower::Step(const Eigen::Vector2d& /*uav*/, double dt) {
+void HandoffFollower::Step(const Pose2& /*uav*/, double dt) {
   while (next_ + 1 < checkpoints_.size() &&
          (checkpoints_[next_] - pose_.position).norm() <= params_.checkpoint_radius_m) {
     ++next_;

@@ -34,7 +34,7 @@ class HandoffFollower : public Human {
 
   // The UAV is ignored. The noise comes from the seed alone, and a noisy step
   // into an obstacle is not taken.
-  void Step(const Eigen::Vector2d& uav, double dt) override;
+  void Step(const Pose2& uav, double dt) override;
   const Pose2& pose() const override { return pose_; }
   bool saw_agent() const override { return false; }
 

@@ -3,8 +3,6 @@
 // the pose and whether the UAV was seen (the attention metric).
 #pragma once
 
-#include <Eigen/Core>
-
 #include "engine/common/pose2.h"
 
 namespace evacsim::engine {
@@ -12,8 +10,9 @@ namespace evacsim::engine {
 class Human {
  public:
   virtual ~Human() = default;
-  // One period of dt seconds with the UAV at `uav` (its centre, in the plane).
-  virtual void Step(const Eigen::Vector2d& uav, double dt) = 0;
+  // One period of dt seconds with the UAV at `uav` (its centre in the plane
+  // and its heading: what a rendered view of it shows).
+  virtual void Step(const Pose2& uav, double dt) = 0;
   virtual const Pose2& pose() const = 0;
   // The person saw the UAV in the last Step.
   virtual bool saw_agent() const = 0;

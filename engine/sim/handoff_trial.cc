@@ -24,7 +24,7 @@ TrialResult RunHandoffTrial(const World& world, const std::vector<Eigen::Vector2
   const int max_steps = static_cast<int>(std::ceil(config.max_time_s / config.dt_s));
   result.steps.reserve(max_steps);
   for (int i = 0; i < max_steps; ++i) {
-    human.Step(Eigen::Vector2d::Zero(), config.dt_s);
+    human.Step(Pose2{}, config.dt_s);
     TrialStep s;
     s.t = i * config.dt_s;
     s.human = human.pose();

@@ -171,7 +171,7 @@ TrialResult RunTrial(const World& world, const guidance::Route& route, const Tri
     uav = guidance::unicycle::Rk4Step(uav, guide.ControlAt(0.0), guide.ControlAt(config.dt_s),
                                       config.dt_s);
     // 4. The human reacts to what it sees.
-    human.Step(uav.head<2>(), config.dt_s);
+    human.Step(Pose2{uav.head<2>(), uav[2]}, config.dt_s);
     // 5. Metrics.
     step.human = human.pose();
     step.uav = uav;

@@ -63,7 +63,7 @@ TEST(ConeHuman, WalksTowardTheAgentItSeesAndStopsNearIt) {
   params.speed_mps = 1.0;
   params.stop_distance_m = 1.0;
   ConeHuman human(params, Pose2{}, kOpen);
-  const Eigen::Vector2d agent(3.0, 0.0);
+  const Pose2 agent{Eigen::Vector2d(3.0, 0.0), 0.0};
   human.Step(agent, 0.1);
   EXPECT_TRUE(human.saw_agent());
   EXPECT_NEAR(human.pose().position.x(), 0.1, 1e-12);
@@ -73,7 +73,7 @@ TEST(ConeHuman, WalksTowardTheAgentItSeesAndStopsNearIt) {
 
 TEST(ConeHuman, ScansInPlaceWhenTheAgentIsOutOfView) {
   ConeHuman human(ConeHumanParams{}, Pose2{}, kOpen);
-  human.Step(AtBearing(180, 3), 0.1);
+  human.Step(Pose2{AtBearing(180, 3), 0.0}, 0.1);
   EXPECT_FALSE(human.saw_agent());
   EXPECT_EQ(human.pose().position, Eigen::Vector2d::Zero());
   EXPECT_NEAR(std::abs(human.pose().yaw), ConeHumanParams{}.scan_rate_rps * 0.1, 1e-12);

@@ -22,7 +22,7 @@ TEST(HandoffFollower, WalksTheCheckpointsAtItsSpeedWithoutNoise) {
   EXPECT_FALSE(human.saw_agent());  // it watches no guide
   int steps = 0;
   while ((human.pose().position - path.back()).norm() > 1e-9 && steps < 1000) {
-    human.Step(Eigen::Vector2d::Zero(), 0.1);
+    human.Step(Pose2{}, 0.1);
     ++steps;
   }
   // 12.08 m of path at 1 m/s in 0.1 s steps, less what passing each checkpoint
@@ -39,7 +39,7 @@ TEST(HandoffFollower, NoiseComesFromTheSeedAlone) {
     HandoffFollowerParams params;
     params.seed = seed;
     HandoffFollower human(params, path, kHall);
-    for (int i = 0; i < 50; ++i) human.Step(Eigen::Vector2d(100, 100), 0.1);  // UAV ignored
+    for (int i = 0; i < 50; ++i) human.Step(Pose2{Eigen::Vector2d(100, 100), 0.0}, 0.1);  // UAV ignored
     return human.pose().position;
   };
   EXPECT_EQ(walk(7), walk(7));
@@ -53,7 +53,7 @@ TEST(HandoffFollower, NeverStepsOutOfTheFreeSpace) {
   params.noise_sigma_m = 1.0;  // large enough to throw it at the walls
   HandoffFollower human(params, {{0, 0}, {20, 0}}, kHall);
   for (int i = 0; i < 300; ++i) {
-    human.Step(Eigen::Vector2d::Zero(), 0.1);
+    human.Step(Pose2{}, 0.1);
     ASSERT_TRUE(kHall.IsFree(human.pose().position)) << "step " << i;
   }
 }
