@@ -5,6 +5,7 @@ add_executable(evacsim
   bench/map_bench.cc
   bench/mpc_bench.cc
   bench/render_bench.cc
+  bench/trial3d_bench.cc
   bench/trials_bench.cc
   bench/world_bench.cc
   map_command.cc

@@ -10,15 +10,18 @@
 
 #include "app/commands.h"
 #include "app/frame_options.h"
+#include "app/human_option.h"
 #include "app/scene_options.h"
 #include "app/solver_option.h"
 #include "engine/common/atomic_file.h"
 #include "engine/pictures/canvas.h"
 #include "engine/pictures/trial_picture.h"
 #include "engine/recording/frame_sequence.h"
+#include "engine/recording/rendered_sight.h"
 #include "engine/scene/scene.h"
 #include "engine/scene/trial_builder.h"
 #include "engine/sim/evaluation.h"
+#include "engine/sim/trial_human.h"
 #include "engine/sim/trajectory_log.h"
 
 namespace evacsim::app {
@@ -33,6 +36,8 @@ struct RunOptions {
   std::uint64_t seed = 0;
   std::string method;
   std::string messiness;
+  std::string human;  // cone, vision or keys; empty: the scene's
+  std::string keys;   // the key file; empty: the scene's
   std::optional<engine::SolverKind> solver;  // default: the scene's
   std::string video;
   engine::VideoOptions video_options;
@@ -87,6 +92,7 @@ void Run(const RunOptions& options) {
     throw std::runtime_error("--method must be context, no-context or hand-off");
   }
   if (options.solver) scene.guidance.solver = *options.solver;
+  ApplyHumanOptions(options.human, options.keys, &scene);
   options.video_options.Validate();
   if (!options.frames.empty()) RequireMeshWorld(model, scene.file, "--frames");
   const engine::TrialSetup setup = engine::MakeTrialSetup(scene, model);
@@ -101,23 +107,29 @@ void Run(const RunOptions& options) {
   if (!options.frames.empty()) {
     engine::EnsureWritableDirectory(fs::absolute(options.frames).parent_path());
   }
-  std::fprintf(stderr, "evacsim run: scene %s seed %llu (method %s, solver %s, out %s)\n",
+  std::fprintf(stderr,
+               "evacsim run: scene %s seed %llu (method %s, solver %s, human %s, out %s)\n",
                scene.file.c_str(), static_cast<unsigned long long>(scene.sim.seed),
                engine::ToString(scene.guidance.method), engine::ToString(scene.guidance.solver),
-               out.string().c_str());
+               engine::ToString(scene.human.model), out.string().c_str());
 
   // The off-screen context before the run: a missing OSMesa fails at once.
+  // A person who looks at images sees through it during the run.
   std::unique_ptr<engine::TrialRenderer> renderer;
-  if (model.mesh && (!options.frames.empty() || !options.video.empty())) {
+  const bool looks = engine::LooksAtImages(setup);
+  if (model.mesh && (!options.frames.empty() || !options.video.empty() || looks)) {
     renderer = std::make_unique<engine::TrialRenderer>(model, scene.render);
   }
-  const engine::TrialResult result = engine::RunSetupTrial(setup);
+  std::unique_ptr<engine::RenderedSight> sight;
+  if (looks) sight = std::make_unique<engine::RenderedSight>(*renderer, *setup.world);
+  const engine::TrialResult result = engine::RunSetupTrial(setup, sight.get());
   const engine::TrialSummary summary = engine::Summarize(setup, result);
   nlohmann::ordered_json json;
   json["scene"] = scene.file;
   json["method"] = engine::ToString(scene.guidance.method);
   json["solver"] = engine::ToString(scene.guidance.solver);
   json["seed"] = scene.sim.seed;
+  json["human"] = engine::ToString(scene.human.model);
   if (scene.world.kind == engine::WorldKind::kMesh) {
     json["messiness"] = engine::ToString(scene.messiness);
     json["furniture"] = model.furniture.size();
@@ -166,6 +178,7 @@ void AddRunCommand(CLI::App& app) {
                                            "Guidance method (default: the scene's guidance.method)")
                                ->check(CLI::IsMember({"context", "no-context", "hand-off"}));
   AddMessinessOption(run, &options->messiness);
+  AddHumanOptions(run, &options->human, &options->keys);
   AddSolverOption(run, &options->solver,
                   "NMPC backend, ipopt or structured (default: the scene's guidance.solver)");
   run->add_option("--video", options->video,

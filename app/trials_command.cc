@@ -11,12 +11,14 @@
 #include <vector>
 
 #include "app/commands.h"
+#include "app/human_option.h"
 #include "app/solver_option.h"
 #include "engine/batch/results_csv.h"
 #include "engine/batch/sweep.h"
 #include "engine/batch/sweep_summary.h"
 #include "engine/common/atomic_file.h"
 #include "engine/common/read_file.h"
+#include "engine/scene/trial_builder.h"
 
 namespace evacsim::app {
 
@@ -32,6 +34,8 @@ struct TrialsOptions {
   int jobs = 0;  // 0: one per core
   std::string shard = "0/1";
   std::string out = "out/trials";
+  std::string human;  // cone, vision or keys; empty: each scene's
+  std::string keys;
 };
 
 std::vector<engine::GuidanceMethod> ParseMethods(const std::string& text) {
@@ -88,13 +92,16 @@ void Trials(const TrialsOptions& o) {
   for (size_t i = 0; i < o.scenes.size(); ++i) {
     scenes.push_back(engine::LoadScene(o.scenes[i], &models[i]));
     if (o.solver) scenes.back().guidance.solver = *o.solver;
+    ApplyHumanOptions(o.human, o.keys, &scenes.back());
+    engine::MakeTrialSetup(scenes.back(), models[i]);  // the person's checks, before the sweep
   }
   const fs::path out(o.out);
   engine::EnsureWritableDirectory(out);  // before the sweep, not after it
   std::string seeds;
   for (const engine::Scene& s : scenes) {
     seeds += (seeds.empty() ? "" : ", ") + s.file + " seed " + std::to_string(s.sim.seed) +
-             " solver " + engine::ToString(s.guidance.solver);
+             " solver " + engine::ToString(s.guidance.solver) + " human " +
+             engine::ToString(s.human.model);
   }
   std::fprintf(stderr, "evacsim trials: %s; methods %s, %d starts, %d jobs, shard %s, out %s\n",
                seeds.c_str(), o.methods.c_str(), options.sampling.count, options.jobs,
@@ -179,6 +186,7 @@ void AddTrialsCommand(CLI::App& app) {
   cmd->add_option("--methods", o->methods, "Comma-separated methods")->capture_default_str();
   AddSolverOption(cmd, &o->solver,
                   "NMPC backend, ipopt or structured (default: each scene's guidance.solver)");
+  AddHumanOptions(cmd, &o->human, &o->keys);
   cmd->add_option("--starts", o->sampling.count, "Start poses per scene")->capture_default_str();
   cmd->add_option("--min-distance", o->sampling.min_exit_distance_m,
                   "Least straight-line distance (m) from a start to the exit")

@@ -66,10 +66,13 @@ uav: {height: 1.8, radius: 0.25}
 # height (chase: behind and above the UAV; side: beside and above the pair;
 # top: above the pair), its near and far planes (m), and the height above the
 # person's floor beyond which faces seen from behind are not drawn (the
-# ceiling, for the views from above). These are the defaults.
+# ceiling, for the views from above). These are the defaults; `perception`
+# is the size at which a vision or key-file person's view is rendered for the
+# UAV detector.
 render:
   width: 640
   height: 480
+  perception: {width: 320, height: 240}  # the person's view as the UAV detector takes it
   fpv:   {fov_deg: 70.0, distance: 0.0, height: 0.0, near: 0.05, far: 150.0, cut: 1000.0}
   chase: {fov_deg: 70.0, distance: 3.5, height: 1.0, near: 0.05, far: 150.0, cut: 1000.0}
   side:  {fov_deg: 55.0, distance: 7.0, height: 6.0, near: 0.1, far: 200.0, cut: 2.4}
@@ -86,6 +89,11 @@ start:
   uav: [4.5, 3.0, 0.0]
 
 guidance: {method: context}  # context | no-context
+
+# The person follows only what their rendered 70-degree view shows: ten looks
+# a second, each through the UAV detector (cone: the paper's geometric model;
+# keys: a key file, human.keys_file, replayed). evacsim run --human overrides.
+human: {model: vision, speed: 1.0, stop_distance: 1.0, scan_rate: 0.8, perception_rate: 10}
 
 # dt and max_time in s; a run that has not reached the exit by max_time fails.
 sim: {dt: 0.1, max_time: 600.0, seed: 1}

@@ -11,5 +11,6 @@ void AddMapBench(CLI::App* bench);     // map_bench.cc: offline-map builds and q
 void AddTrialsBench(CLI::App* bench);  // trials_bench.cc: sweep throughput
 void AddWorldBench(CLI::App* bench);   // world_bench.cc: the 3D world of a mesh scene
 void AddRenderBench(CLI::App* bench);  // render_bench.cc: off-screen frames of a mesh scene
+void AddTrial3dBench(CLI::App* bench);  // trial3d_bench.cc: a campus trial with the vision person
 
 }  // namespace evacsim::app

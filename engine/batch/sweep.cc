@@ -1,6 +1,8 @@
 #include "engine/batch/sweep.h"
 
 #include <algorithm>
+#include <map>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -8,7 +10,9 @@
 #include "engine/batch/results_csv.h"
 #include "engine/batch/validate_option.h"
 #include "engine/common/worker_pool.h"
+#include "engine/recording/rendered_sight.h"
 #include "engine/scene/trial_builder.h"
+#include "engine/sim/trial_human.h"
 
 namespace evacsim::engine {
 
@@ -64,6 +68,9 @@ std::vector<TrialRow> RunSweep(const std::vector<Scene>& scenes, const SweepOpti
   // claims the next trial from a counter in shared memory and sends each
   // finished row back as a results.csv line.
   std::vector<TrialRow> rows(jobs.size());
+  // A person who looks at images needs a GL context: each process makes its
+  // own (a worker after its fork), one renderer per scene.
+  std::map<int, std::unique_ptr<TrialRenderer>> renderers;
   const auto run_job = [&](size_t i) {
     const Job& job = jobs[i];
     const Scene& base = scenes[job.scene];
@@ -78,7 +85,13 @@ std::vector<TrialRow> RunSweep(const std::vector<Scene>& scenes, const SweepOpti
     row.exit_distance_m = (row.pose.human.position - base.goal).norm();
     const Scene scene = TrialScene(base, row.pose, job.method, row.seed);
     const TrialSetup setup = MakeTrialSetup(scene, models[job.scene]);
-    row.summary = Summarize(setup, RunSetupTrial(setup));
+    std::unique_ptr<RenderedSight> sight;
+    if (LooksAtImages(setup)) {
+      std::unique_ptr<TrialRenderer>& renderer = renderers[job.scene];
+      if (!renderer) renderer = std::make_unique<TrialRenderer>(setup, scene.render);
+      sight = std::make_unique<RenderedSight>(*renderer, *setup.world);
+    }
+    row.summary = Summarize(setup, RunSetupTrial(setup, sight.get()));
     return row;
   };
   const int workers = std::min<int>(options.jobs, int(jobs.size()));

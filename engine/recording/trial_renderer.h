@@ -40,6 +40,7 @@ class TrialRenderer {
   // From any camera (the tests' own).
   cv::Mat RenderCamera(const Camera& camera, const Actors& actors, int width, int height);
   const std::string& gl_version() const { return gl_version_; }
+  const RenderSettings& settings() const { return settings_; }
 
  private:
   std::unique_ptr<OffscreenContext> context_;

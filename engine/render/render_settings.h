@@ -22,6 +22,10 @@ struct ViewCamera {
 struct RenderSettings {
   int width = 640;
   int height = 480;
+  // The person's view as perception (the UAV detector) takes it, through the
+  // fpv camera: smaller than the video's, for speed.
+  int perception_width = 320;
+  int perception_height = 240;
   // The person's eye: 70 degrees wide, as the paper's avatar (Sec. IV-C).
   ViewCamera fpv{70.0, 0.0, 0.0, 0.05, 150.0, 1000.0};
   ViewCamera chase{70.0, 3.5, 1.0, 0.05, 150.0, 1000.0};

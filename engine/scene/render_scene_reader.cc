@@ -29,18 +29,22 @@ void ReadCamera(const YamlReader& r, const Field& f, const std::string& where, V
 }  // namespace
 
 void ReadRenderSettings(const YamlReader& r, const Field& render, RenderSettings* out) {
-  r.CheckMap(render, "render", {"width", "height", "fpv", "chase", "side", "top"});
-  const auto size = [&](const char* key, int* value) {
-    if (const Field f = YamlReader::Get(render, key)) {
-      *value = r.Integer(f, std::string("render.") + key);
+  r.CheckMap(render, "render", {"width", "height", "perception", "fpv", "chase", "side", "top"});
+  const auto size = [&](const Field& map, const std::string& where, const char* key, int* value) {
+    if (const Field f = YamlReader::Get(map, key)) {
+      *value = r.Integer(f, where + key);
       if (*value < 16 || *value > 8192 || *value % 2 != 0) {
-        r.Fail(f.line,
-               std::string("'render.") + key + "' must be an even number of pixels in [16, 8192]");
+        r.Fail(f.line, "'" + where + key + "' must be an even number of pixels in [16, 8192]");
       }
     }
   };
-  size("width", &out->width);
-  size("height", &out->height);
+  size(render, "render.", "width", &out->width);
+  size(render, "render.", "height", &out->height);
+  if (const Field f = YamlReader::Get(render, "perception")) {
+    r.CheckMap(f, "render.perception", {"width", "height"});
+    size(f, "render.perception.", "width", &out->perception_width);
+    size(f, "render.perception.", "height", &out->perception_height);
+  }
   for (View v : {View::kFpv, View::kChase, View::kSide, View::kTop}) {
     if (const Field f = YamlReader::Get(render, ToString(v))) {
       ReadCamera(r, f, std::string("render.") + ToString(v), &out->camera(v));

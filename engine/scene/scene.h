@@ -6,7 +6,8 @@
 //             bounds, missing_floor}, furniture: {count, zones, pathways, clear_width, blocks}}
 //   messiness: zero|medium|high     (mesh worlds with furniture)
 //   uav:      {height, radius}
-//   render:   {width, height, fpv|chase|side|top: {fov_deg, distance, height, near, far}}
+//   render:   {width, height, perception: {width, height},
+//              fpv|chase|side|top: {fov_deg, distance, height, near, far, cut}}
 //   goal:     [x, y]
 //   start:    {human: [x, y, yaw], uav: [x, y, yaw]}      (yaw in radians)
 //   guidance: {method: context|no-context|hand-off, viewpoint: ahead|heading,
@@ -14,7 +15,8 @@
 //              personal_space, personal_space_weight,
 //              lookahead, beta, c, gamma, steps, horizon, v_max, omega_max,
 //              a_max, alpha_max, context_sum}
-//   human:    {model: cone, fov_deg, range, speed, stop_distance, scan_rate, eye_height}
+//   human:    {model: cone|vision|keys, keys_file, fov_deg, range, speed, stop_distance,
+//              scan_rate, turn_rate, perception_rate, eye_height}
 //   sim:      {dt, max_time, stall_time, seed}
 //
 // Only world, goal and start are required (only world, for SceneOptions::world_only); every
@@ -92,9 +94,6 @@ struct SceneUav {
   double radius_m = 0.25;
 };
 
-enum class HumanModel { kCone };
-const char* ToString(HumanModel model);
-
 struct SceneGuidance {
   GuidanceMethod method = GuidanceMethod::kContext;
   guidance::NmpcParams nmpc;
@@ -109,6 +108,10 @@ struct SceneHuman {
   HumanModel model = HumanModel::kCone;
   ConeHumanParams cone;
   double eye_height_m = 1.6;  // 3D worlds: sight starts here above the floor
+  double turn_rate_rps = KeyHumanParams{}.turn_rate_rps;         // the key-file human's
+  double perception_hz = VisionHumanParams{}.perception_hz;      // the vision human's looks
+  std::string keys_file;  // model keys: the key file, relative to the scene
+  int keys_line = 0;
 };
 
 struct SceneSim {

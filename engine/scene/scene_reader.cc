@@ -12,13 +12,6 @@ namespace evacsim::engine {
 
 namespace fs = std::filesystem;
 
-const char* ToString(HumanModel model) {
-  switch (model) {
-    case HumanModel::kCone: return "cone";
-  }
-  return "unknown";
-}
-
 fs::path Scene::Resolve(const fs::path& path) const {
   return path.is_absolute() ? path : base_dir / path;
 }
@@ -156,14 +149,25 @@ void ReadGuidance(const YamlReader& r, const Field& map, SceneGuidance* g) {
 
 void ReadHuman(const YamlReader& r, const Field& map, SceneHuman* h) {
   r.CheckMap(map, "human",
-             {"model", "fov_deg", "range", "speed", "stop_distance", "scan_rate", "eye_height"});
+             {"model", "keys_file", "fov_deg", "range", "speed", "stop_distance", "scan_rate",
+              "turn_rate", "perception_rate", "eye_height"});
   if (const Field f = YamlReader::Get(map, "model")) {
     const std::string text = r.String(f, "human.model");
-    if (text == "vision" || text == "keys") {
-      r.Fail(f.line, "'human.model' " + text + " is not supported yet (only cone)");
+    if (!ParseHumanModel(text, &h->model)) {
+      r.Fail(f.line, "'human.model' must be cone, vision or keys (got '" + text + "')");
     }
-    if (text != "cone") r.Fail(f.line, "'human.model' must be cone (got '" + text + "')");
-    h->model = HumanModel::kCone;
+  }
+  if (const Field f = YamlReader::Get(map, "keys_file")) {
+    h->keys_file = r.String(f, "human.keys_file");
+    h->keys_line = f.line;
+  }
+  if (const Field f = YamlReader::Get(map, "turn_rate")) {
+    h->turn_rate_rps = r.Number(f, "human.turn_rate", "in (0, 20] rad/s",
+                                [](double v) { return v > 0.0 && v <= 20.0; });
+  }
+  if (const Field f = YamlReader::Get(map, "perception_rate")) {
+    h->perception_hz = r.Number(f, "human.perception_rate", "in [1, 100] Hz",
+                                [](double v) { return v >= 1.0 && v <= 100.0; });
   }
   ConeHumanParams& c = h->cone;
   if (const Field f = YamlReader::Get(map, "fov_deg")) {

@@ -129,6 +129,33 @@ void ConfigureTrial(const Scene& scene, const Fail& fail, TrialSetup* setup) {
   }
 }
 
+// Who is guided: the scene's human model, its parameters, its key file.
+void ConfigurePerson(const Scene& scene, const WorldModel& model, const Fail& fail,
+                     TrialSetup* setup) {
+  const SceneHuman& h = scene.human;
+  PersonSetup& person = setup->person;
+  person.model = h.model;
+  person.vision.speed_mps = h.cone.speed_mps;
+  person.vision.stop_distance_m = h.cone.stop_distance_m;
+  person.vision.scan_rate_rps = h.cone.scan_rate_rps;
+  person.vision.perception_hz = h.perception_hz;
+  person.keys.speed_mps = h.cone.speed_mps;
+  person.keys.turn_rate_rps = h.turn_rate_rps;
+  if (h.model == HumanModel::kVision && !model.mesh) {
+    throw fail(0, "human.model vision looks at a rendered view: it needs a mesh world "
+                  "(world.mesh)");
+  }
+  if (h.model != HumanModel::kKeys) return;
+  if (h.keys_file.empty()) {
+    throw fail(0, "human.model keys needs human.keys_file (the key file to replay)");
+  }
+  try {
+    person.key_script = ReadKeyScript(scene.Resolve(h.keys_file));
+  } catch (const std::runtime_error& e) {
+    throw SceneError(e.what());  // the key file's own "FILE:LINE: problem"
+  }
+}
+
 // The UAV's route and the person's waypoints over the offline map; with the
 // context method, the context sum of the map's turning points.
 void RouteOverMap(const Scene& scene, const std::shared_ptr<const guidance::OfflineMap>& map,
@@ -195,6 +222,7 @@ TrialSetup MakeTrialSetup(const Scene& scene, const WorldModel& model) {
   TrialSetup setup;
   static_cast<WorldModel&>(setup) = model;
   ConfigureTrial(scene, fail, &setup);
+  ConfigurePerson(scene, model, fail, &setup);
   std::vector<Eigen::Vector2d> from_human;
   if (model.map) {
     RouteOverMap(scene, model.map, fail, &setup, &from_human);

@@ -5,6 +5,7 @@ evacsim_library(evacsim_sim engine/sim
   handoff_trial.cc
   trajectory_log.cc
   trial.cc
+  trial_human.cc
   trial_setup.cc)
 target_link_libraries(evacsim_sim
   PUBLIC evacsim_humans evacsim_world evacsim_guidance_nmpc nlohmann_json::nlohmann_json

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "engine/common/statistics.h"
+#include "engine/sim/trial_human.h"
 #include "guidance/solvers/interior_point_solver.h"
 #include "guidance/solvers/ipopt_solver.h"
 
@@ -27,10 +28,12 @@ GuideSolvers MakeSimulationSolver(SolverKind kind) {
   return GuideSolvers(guidance::MakeStructuredSolver(settings), SimulationIpopt());
 }
 
-TrialResult RunSetupTrial(const TrialSetup& setup) {
+TrialResult RunSetupTrial(const TrialSetup& setup, UavSight* sight,
+                          const StepObserver& observer) {
   if (setup.method != GuidanceMethod::kHandoff) {
+    TrialHuman person = MakeTrialHuman(setup, sight);
     return RunTrial(*setup.world, setup.route, setup.config,
-                    MakeSimulationSolver(setup.config.solver));
+                    MakeSimulationSolver(setup.config.solver), *person.human, observer);
   }
   return RunHandoffTrial(*setup.world, setup.human_path, setup.handoff);
 }

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
+#include "engine/humans/uav_sight.h"
 #include "engine/sim/trial.h"
 #include "engine/sim/trial_setup.h"
 #include "guidance/nmpc/nmpc_solver.h"
@@ -20,8 +21,10 @@ namespace evacsim::engine {
 GuideSolvers MakeSimulationSolver(SolverKind kind);
 
 // The guide (context or no-context) or the hand-off baseline, as
-// setup.method says.
-TrialResult RunSetupTrial(const TrialSetup& setup);
+// setup.method says, with the person setup.person describes (MakeTrialHuman:
+// `sight` is how a vision or key-file person looks).
+TrialResult RunSetupTrial(const TrialSetup& setup, UavSight* sight = nullptr,
+                          const StepObserver& observer = {});
 
 struct TrialSummary {
   bool reached = false;

@@ -24,4 +24,23 @@ bool ParseGuidanceMethod(const std::string& text, GuidanceMethod* method) {
   return true;
 }
 
+const char* ToString(HumanModel model) {
+  switch (model) {
+    case HumanModel::kCone: return "cone";
+    case HumanModel::kVision: return "vision";
+    case HumanModel::kKeys: return "keys";
+  }
+  return "unknown";
+}
+
+bool ParseHumanModel(const std::string& text, HumanModel* model) {
+  for (HumanModel m : {HumanModel::kCone, HumanModel::kVision, HumanModel::kKeys}) {
+    if (text == ToString(m)) {
+      *model = m;
+      return true;
+    }
+  }
+  return false;
+}
+
 }  // namespace evacsim::engine

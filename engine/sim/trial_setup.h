@@ -7,6 +7,9 @@
 #include <string>
 #include <vector>
 
+#include "engine/humans/key_human.h"
+#include "engine/humans/key_script.h"
+#include "engine/humans/vision_human.h"
 #include "engine/sim/handoff_trial.h"
 #include "engine/sim/trial.h"
 #include "engine/world/triangle_mesh.h"
@@ -26,6 +29,19 @@ enum class GuidanceMethod {
 const char* ToString(GuidanceMethod method);
 // Accepts "context", "no-context" and "hand-off". Returns false on anything else.
 bool ParseGuidanceMethod(const std::string& text, GuidanceMethod* method);
+
+// Who is guided: the paper's cone human (TrialConfig::human), the person who
+// follows their rendered view (3D worlds), or a recorded key file.
+enum class HumanModel { kCone, kVision, kKeys };
+const char* ToString(HumanModel model);  // cone, vision, keys
+bool ParseHumanModel(const std::string& text, HumanModel* model);
+
+struct PersonSetup {
+  HumanModel model = HumanModel::kCone;
+  VisionHumanParams vision;
+  KeyHumanParams keys;
+  KeyScript key_script;  // kKeys: read from human.keys_file
+};
 
 // The part of a trial's set-up that does not depend on the starts: built once
 // per scene and shared by every trial of a sweep (the offline map takes about
@@ -50,6 +66,7 @@ struct WorldModel {
 struct TrialSetup : WorldModel {
   GuidanceMethod method = GuidanceMethod::kContext;
   HandoffConfig handoff;                    // the hand-off method's
+  PersonSetup person;                       // the guided methods' person
   guidance::Route route;                    // the UAV's, from its start
   std::vector<Eigen::Vector2d> human_path;  // start.human, the waypoints, the exit
   TrialConfig config;

@@ -1,3 +1,4 @@
 target_sources(engine_tests PRIVATE
   cone_human_test.cc
-  handoff_follower_test.cc)
+  handoff_follower_test.cc
+  vision_human_test.cc)

@@ -1,0 +1,2 @@
+target_sources(engine_tests PRIVATE
+  rendered_sight_test.cc)
