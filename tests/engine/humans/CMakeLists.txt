@@ -1,3 +1,4 @@
 target_sources(engine_tests PRIVATE
   cone_human_test.cc
-  handoff_follower_test.cc)
+  handoff_follower_test.cc
+  key_script_test.cc)
