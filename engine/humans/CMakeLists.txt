@@ -4,5 +4,6 @@ evacsim_library(evacsim_humans engine/humans
   cone_human.cc
   cone_sight.cc
   handoff_follower.cc
+  key_human.cc
   key_script.cc)
 target_link_libraries(evacsim_humans PUBLIC evacsim_common evacsim_world)

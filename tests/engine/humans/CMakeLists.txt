@@ -1,4 +1,5 @@
 target_sources(engine_tests PRIVATE
   cone_human_test.cc
   handoff_follower_test.cc
+  key_human_test.cc
   key_script_test.cc)
