@@ -21,8 +21,8 @@
 #include "engine/scene/scene.h"
 #include "engine/scene/trial_builder.h"
 #include "engine/sim/evaluation.h"
-#include "engine/sim/trial_human.h"
 #include "engine/sim/trajectory_log.h"
+#include "engine/sim/trial_human.h"
 
 namespace evacsim::app {
 
@@ -36,8 +36,8 @@ struct RunOptions {
   std::uint64_t seed = 0;
   std::string method;
   std::string messiness;
-  std::string human;  // cone, vision or keys; empty: the scene's
-  std::string keys;   // the key file; empty: the scene's
+  std::string human;                         // cone, vision or keys; empty: the scene's
+  std::string keys;                          // the key file; empty: the scene's
   std::optional<engine::SolverKind> solver;  // default: the scene's
   std::string video;
   engine::VideoOptions video_options;
@@ -107,8 +107,7 @@ void Run(const RunOptions& options) {
   if (!options.frames.empty()) {
     engine::EnsureWritableDirectory(fs::absolute(options.frames).parent_path());
   }
-  std::fprintf(stderr,
-               "evacsim run: scene %s seed %llu (method %s, solver %s, human %s, out %s)\n",
+  std::fprintf(stderr, "evacsim run: scene %s seed %llu (method %s, solver %s, human %s, out %s)\n",
                scene.file.c_str(), static_cast<unsigned long long>(scene.sim.seed),
                engine::ToString(scene.guidance.method), engine::ToString(scene.guidance.solver),
                engine::ToString(scene.human.model), out.string().c_str());

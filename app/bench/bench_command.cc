@@ -10,7 +10,8 @@ void AddBenchCommand(CLI::App& app) {
   bench->require_subcommand(0, 1);
   bench->callback([bench] {
     if (bench->get_subcommands().empty()) {
-      throw CLI::ValidationError("bench needs a benchmark: mpc, map, trials, world, render or trial3d");
+      throw CLI::ValidationError(
+          "bench needs a benchmark: mpc, map, trials, world, render or trial3d");
     }
   });
   AddMpcBench(bench);

@@ -34,10 +34,6 @@ struct StepTimes {
   std::vector<double> render, detect, solve, step;
 };
 
-nlohmann::ordered_json Stats(const std::vector<double>& v) {
-  return {{"median", engine::Median(v)}, {"p95", engine::Percentile(v, 0.95)}};
-}
-
 void RunTrial3dBench(const Trial3dBenchOptions& o) {
   engine::SceneOptions scene_options;
   scene_options.messiness = MessinessOption(o.messiness);
@@ -72,12 +68,13 @@ void RunTrial3dBench(const Trial3dBenchOptions& o) {
 
   std::printf("simulated %.1f s in %.1f s of wall time: realtime factor %.2f\n", sim_s, wall_s,
               sim_s / wall_s);
-  std::printf("per step (median / p95 ms): render %.2f / %.2f, detect %.3f / %.3f, solve %.2f / "
-              "%.2f, step %.2f / %.2f\n",
-              engine::Median(times.render), engine::Percentile(times.render, 0.95),
-              engine::Median(times.detect), engine::Percentile(times.detect, 0.95),
-              engine::Median(times.solve), engine::Percentile(times.solve, 0.95),
-              engine::Median(times.step), engine::Percentile(times.step, 0.95));
+  std::printf(
+      "per step (median / p95 ms): render %.2f / %.2f, detect %.3f / %.3f, solve %.2f / "
+      "%.2f, step %.2f / %.2f\n",
+      engine::Median(times.render), engine::Percentile(times.render, 0.95),
+      engine::Median(times.detect), engine::Percentile(times.detect, 0.95),
+      engine::Median(times.solve), engine::Percentile(times.solve, 0.95),
+      engine::Median(times.step), engine::Percentile(times.step, 0.95));
   std::printf("%s in %.1f s, attention (detector) %.1f %%, %d collisions\n",
               result.reached ? "reached the exit" : "did not reach the exit", result.tmt_s,
               100.0 * result.attention_rate, result.collisions);

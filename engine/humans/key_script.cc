@@ -181,7 +181,7 @@ const char* ToString(Key key) {
 }
 
 bool ParseKey(const std::string& name, Key* key) {
-  for (Key k : kKeys) {
+  for (Key k : kAllKeys) {
     if (name == ToString(k)) {
       *key = k;
       return true;
@@ -212,7 +212,7 @@ std::string FormatKeyScript(const KeyScript& script) {
     Key key;
   };
   std::vector<Event> events;
-  for (Key key : kKeys) {
+  for (Key key : kAllKeys) {
     for (const KeyHold& hold : JoinedHolds(script, key)) {
       events.push_back({hold.press_s, false, key});
       if (hold.release_s != kForever) events.push_back({hold.release_s, true, key});
@@ -222,7 +222,7 @@ std::string FormatKeyScript(const KeyScript& script) {
     return a.t < b.t || (a.t == b.t && !a.release && b.release);
   });
   std::string out = "# evacsim key file: TIME press|release KEY, KEY one of";
-  for (Key key : kKeys) out += std::string(" ") + ToString(key);
+  for (Key key : kAllKeys) out += std::string(" ") + ToString(key);
   out += "\n";
   for (const Event& e : events) {
     out += Seconds(e.t) + (e.release ? " release " : " press ") + ToString(e.key) + "\n";

@@ -24,8 +24,8 @@ namespace evacsim::engine {
 enum class Key { kForward, kBack, kTurnLeft, kTurnRight, kStrafeLeft, kStrafeRight };
 
 inline constexpr int kKeyCount = 6;
-inline constexpr Key kKeys[kKeyCount] = {Key::kForward,   Key::kBack,       Key::kTurnLeft,
-                                         Key::kTurnRight, Key::kStrafeLeft, Key::kStrafeRight};
+inline constexpr Key kAllKeys[kKeyCount] = {Key::kForward,   Key::kBack,       Key::kTurnLeft,
+                                            Key::kTurnRight, Key::kStrafeLeft, Key::kStrafeRight};
 
 // The name in a key file, e.g. "turn_left".
 const char* ToString(Key key);

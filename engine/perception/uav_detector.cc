@@ -2,11 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 #include <stdexcept>
 #include <string>
 #include <vector>
-
-#include <opencv2/imgproc.hpp>
 
 #include "engine/common/check_parameter.h"
 
@@ -20,8 +19,8 @@ namespace {
 struct HueBand {
   int lo, hi;
 };
-constexpr HueBand kOrange{4, 20};     // the body and top plate (255, 100, 0): hue 12
-constexpr HueBand kCyan{86, 102};     // the front rotor guards (0, 220, 255): hue 94
+constexpr HueBand kOrange{4, 20};      // the body and top plate (255, 100, 0): hue 12
+constexpr HueBand kCyan{86, 102};      // the front rotor guards (0, 220, 255): hue 94
 constexpr HueBand kMagenta{152, 170};  // the back ones (255, 0, 170): hue 160
 constexpr int kMinSaturation = 180;
 constexpr int kMinValue = 60;  // the darkest shading is 0.45 of the colour
@@ -42,9 +41,12 @@ cv::Mat MarkerKinds(const cv::Mat& bgr) {
     for (int x = 0; x < hsv.cols; ++x) {
       const int h = in[x][0], s = in[x][1], v = in[x][2];
       if (s < kMinSaturation || v < kMinValue) continue;
-      if (h >= kOrange.lo && h <= kOrange.hi) out[x] = 1;
-      else if (h >= kCyan.lo && h <= kCyan.hi) out[x] = 2;
-      else if (h >= kMagenta.lo && h <= kMagenta.hi) out[x] = 4;
+      if (h >= kOrange.lo && h <= kOrange.hi)
+        out[x] = 1;
+      else if (h >= kCyan.lo && h <= kCyan.hi)
+        out[x] = 2;
+      else if (h >= kMagenta.lo && h <= kMagenta.hi)
+        out[x] = 4;
     }
   }
   return kinds;
@@ -66,9 +68,8 @@ int Gap(const cv::Rect& a, const cv::Rect& b) {
 // and body): from the largest blob, blobs nearer than the group's own size
 // join it until none does.
 Blob GroupAroundLargest(std::vector<Blob> blobs) {
-  std::sort(blobs.begin(), blobs.end(), [](const Blob& a, const Blob& b) {
-    return a.pixels > b.pixels;
-  });
+  std::sort(blobs.begin(), blobs.end(),
+            [](const Blob& a, const Blob& b) { return a.pixels > b.pixels; });
   Blob group = blobs.front();
   std::vector<bool> used(blobs.size(), false);
   used[0] = true;
@@ -112,10 +113,10 @@ UavDetection UavDetector::Detect(const cv::Mat& bgr, const ImageCamera& camera) 
   const int n = cv::connectedComponentsWithStats(kinds > 0, labels, stats, centroids, 8, CV_32S);
   std::vector<Blob> blobs;
   for (int i = 1; i < n; ++i) {
-    blobs.push_back({cv::Rect(stats.at<int>(i, cv::CC_STAT_LEFT), stats.at<int>(i, cv::CC_STAT_TOP),
-                              stats.at<int>(i, cv::CC_STAT_WIDTH),
-                              stats.at<int>(i, cv::CC_STAT_HEIGHT)),
-                     stats.at<int>(i, cv::CC_STAT_AREA)});
+    blobs.push_back(
+        {cv::Rect(stats.at<int>(i, cv::CC_STAT_LEFT), stats.at<int>(i, cv::CC_STAT_TOP),
+                  stats.at<int>(i, cv::CC_STAT_WIDTH), stats.at<int>(i, cv::CC_STAT_HEIGHT)),
+         stats.at<int>(i, cv::CC_STAT_AREA)});
   }
   if (blobs.empty()) return d;
   const Blob uav = GroupAroundLargest(std::move(blobs));

@@ -47,9 +47,9 @@ void RenderSettings::Validate() const {
   CheckParameter("render.height", height, height >= 16 && height <= 8192 && height % 2 == 0);
   CheckParameter("render.perception.width", perception_width,
                  perception_width >= 16 && perception_width <= 8192 && perception_width % 2 == 0);
-  CheckParameter("render.perception.height", perception_height,
-                 perception_height >= 16 && perception_height <= 8192 &&
-                     perception_height % 2 == 0);
+  CheckParameter(
+      "render.perception.height", perception_height,
+      perception_height >= 16 && perception_height <= 8192 && perception_height % 2 == 0);
   for (View v : {View::kFpv, View::kChase, View::kSide, View::kTop}) {
     const ViewCamera& c = camera(v);
     const std::string name = std::string("render.") + ToString(v);

@@ -108,8 +108,8 @@ struct SceneHuman {
   HumanModel model = HumanModel::kCone;
   ConeHumanParams cone;
   double eye_height_m = 1.6;  // 3D worlds: sight starts here above the floor
-  double turn_rate_rps = KeyHumanParams{}.turn_rate_rps;         // the key-file human's
-  double perception_hz = VisionHumanParams{}.perception_hz;      // the vision human's looks
+  double turn_rate_rps = KeyHumanParams{}.turn_rate_rps;     // the key-file human's
+  double perception_hz = VisionHumanParams{}.perception_hz;  // the vision human's looks
   std::string keys_file;  // model keys: the key file, relative to the scene
   int keys_line = 0;
 };

@@ -142,8 +142,9 @@ void ConfigurePerson(const Scene& scene, const WorldModel& model, const Fail& fa
   person.keys.speed_mps = h.cone.speed_mps;
   person.keys.turn_rate_rps = h.turn_rate_rps;
   if (h.model == HumanModel::kVision && !model.mesh) {
-    throw fail(0, "human.model vision looks at a rendered view: it needs a mesh world "
-                  "(world.mesh)");
+    throw fail(0,
+               "human.model vision looks at a rendered view: it needs a mesh world "
+               "(world.mesh)");
   }
   if (h.model != HumanModel::kKeys) return;
   if (h.keys_file.empty()) {

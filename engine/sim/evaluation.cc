@@ -28,8 +28,7 @@ GuideSolvers MakeSimulationSolver(SolverKind kind) {
   return GuideSolvers(guidance::MakeStructuredSolver(settings), SimulationIpopt());
 }
 
-TrialResult RunSetupTrial(const TrialSetup& setup, UavSight* sight,
-                          const StepObserver& observer) {
+TrialResult RunSetupTrial(const TrialSetup& setup, UavSight* sight, const StepObserver& observer) {
   if (setup.method != GuidanceMethod::kHandoff) {
     TrialHuman person = MakeTrialHuman(setup, sight);
     return RunTrial(*setup.world, setup.route, setup.config,

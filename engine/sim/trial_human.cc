@@ -18,8 +18,8 @@ TrialHuman MakeTrialHuman(const TrialSetup& setup, UavSight* sight) {
       break;
     case HumanModel::kVision:
       if (!sight) throw std::invalid_argument("the vision human needs a rendered sight");
-      out.human = std::make_unique<VisionHuman>(person.vision, config.human_start, *setup.world,
-                                                *sight);
+      out.human =
+          std::make_unique<VisionHuman>(person.vision, config.human_start, *setup.world, *sight);
       break;
     case HumanModel::kKeys:
       if (!sight) {

@@ -39,7 +39,8 @@ TEST(HandoffFollower, NoiseComesFromTheSeedAlone) {
     HandoffFollowerParams params;
     params.seed = seed;
     HandoffFollower human(params, path, kHall);
-    for (int i = 0; i < 50; ++i) human.Step(Pose2{Eigen::Vector2d(100, 100), 0.0}, 0.1);  // UAV ignored
+    for (int i = 0; i < 50; ++i)
+      human.Step(Pose2{Eigen::Vector2d(100, 100), 0.0}, 0.1);  // UAV ignored
     return human.pose().position;
   };
   EXPECT_EQ(walk(7), walk(7));

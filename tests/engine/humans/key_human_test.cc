@@ -121,7 +121,7 @@ KeyScript BusyScript() {
   KeyScript script;
   for (int i = 0; i < 60; ++i) {
     const double from = KeyTime(0.37 * i + 0.011 * (i % 3));
-    Hold(&script, kKeys[(i * 5) % kKeyCount], from, KeyTime(from + 0.2 + 0.031 * (i % 7)));
+    Hold(&script, kAllKeys[(i * 5) % kKeyCount], from, KeyTime(from + 0.2 + 0.031 * (i % 7)));
   }
   return script;
 }

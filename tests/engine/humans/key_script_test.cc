@@ -31,7 +31,7 @@ std::string ParseError(const std::string& text) {
 }
 
 TEST(KeyScript, KeyNamesRoundTrip) {
-  for (Key key : kKeys) {
+  for (Key key : kAllKeys) {
     Key parsed = key == Key::kBack ? Key::kForward : Key::kBack;
     ASSERT_TRUE(ParseKey(ToString(key), &parsed)) << ToString(key);
     EXPECT_EQ(parsed, key);
@@ -146,14 +146,14 @@ TEST(KeyScript, FormatJoinsHoldsOfAKeyThatTouch) {
 TEST(KeyScript, FormatThenParseGivesTheSameHolds) {
   KeyScript script;
   for (int i = 0; i < 200; ++i) {
-    const Key key = kKeys[(i * 7) % kKeyCount];
+    const Key key = kAllKeys[(i * 7) % kKeyCount];
     const double from = KeyTime(0.1 * i + 0.0137 * (i % 5));
     Hold(&script, key, from, KeyTime(from + 0.013 * (1 + i % 11)));
   }
   Hold(&script, Key::kStrafeLeft, KeyTime(0.1 * 13 * 17), kForever);
   const KeyScript parsed = ParseKeyScript(FormatKeyScript(script), "keys.txt");
   EXPECT_EQ(parsed.holds.size(), script.holds.size());
-  for (Key key : kKeys) {
+  for (Key key : kAllKeys) {
     std::vector<KeyHold> ours;
     std::vector<KeyHold> theirs;
     for (const KeyHold& h : script.holds) {
