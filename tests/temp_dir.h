@@ -47,6 +47,12 @@ inline std::string ReadText(const std::filesystem::path& path) {
   return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
+inline void WriteText(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+  ASSERT_TRUE(out.good()) << path;
+}
+
 // The names in a folder, sorted.
 inline std::vector<std::string> ListDir(const std::filesystem::path& dir) {
   std::vector<std::string> names;

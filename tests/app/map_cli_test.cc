@@ -41,11 +41,7 @@ using evacsim::testing::Quote;
 using evacsim::testing::ReadText;
 using evacsim::testing::TempDir;
 
-void WriteText(const fs::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  ASSERT_TRUE(out.good()) << path;
-}
+using evacsim::testing::WriteText;
 
 std::string Quote(const fs::path& p) {
   return evacsim::testing::Quote(p.string());

@@ -41,6 +41,8 @@ TEST(MeshCli, RunGuidesThePersonAcrossTheCampusAtMediumMessiness) {
   ASSERT_EQ(o.exit_code, 0) << o.err;
   const nlohmann::json summary = nlohmann::json::parse(ReadText(dir / "o" / "summary.json"));
   EXPECT_EQ(summary.at("messiness"), "medium");
+  EXPECT_EQ(summary.at("human"), "vision");  // the campus's person follows their rendered view
+  EXPECT_GT(summary.at("attention_rate"), 0.8);
   EXPECT_EQ(summary.at("furniture"), 40);
   EXPECT_EQ(summary.at("reached"), true);
   EXPECT_EQ(summary.at("collisions"), 0);

@@ -38,11 +38,7 @@ std::string Quote(const fs::path& p) {
   return evacsim::testing::Quote(p.string());
 }
 
-void WriteText(const fs::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  ASSERT_TRUE(out.good()) << path;
-}
+using evacsim::testing::WriteText;
 
 // A 12 x 6 m ellipse with the exit 3 m east of its centre: starts at least
 // 5 m from the exit exist (its west end is 9 m away), and each trial takes a

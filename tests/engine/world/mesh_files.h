@@ -11,6 +11,7 @@
 #include <string>
 
 #include "engine/world/triangle_mesh.h"
+#include "tests/temp_dir.h"
 
 namespace evacsim::testing {
 
@@ -59,10 +60,6 @@ inline engine::TriangleMesh AsWritten(engine::TriangleMesh m, char up, double me
     v = w;
   }
   return m;
-}
-
-inline void WriteText(const std::filesystem::path& path, const std::string& text) {
-  std::ofstream(path, std::ios::binary) << text;
 }
 
 inline std::string ObjText(const engine::TriangleMesh& m) {
