@@ -11,6 +11,7 @@
 #include "app/scene_options.h"
 #include "engine/common/atomic_file.h"
 #include "engine/pictures/canvas.h"
+#include "engine/recording/rendered_sight.h"
 #include "engine/scene/scene.h"
 #include "engine/scene/trial_builder.h"
 #include "engine/sim/evaluation.h"
@@ -52,7 +53,8 @@ void RenderStill(const RenderOptions& o) {
   }
   const engine::TrialSetup setup = engine::MakeTrialSetup(scene, model);
   engine::TrialRenderer renderer(model, scene.render);  // before the run: fails at once
-  const engine::TrialResult result = engine::RunSetupTrial(setup);
+  const std::unique_ptr<engine::RenderedSight> sight = engine::SightFor(setup, &renderer);
+  const engine::TrialResult result = engine::RunSetupTrial(setup, sight.get());
   const int step = engine::StepAt(result.steps, o.time_s - setup.config.dt_s);
   if (step < 0) throw std::runtime_error(scene.file + ": the trial has no steps");
   const std::vector<engine::Actors> actors =

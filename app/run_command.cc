@@ -119,8 +119,7 @@ void Run(const RunOptions& options) {
   if (model.mesh && (!options.frames.empty() || !options.video.empty() || looks)) {
     renderer = std::make_unique<engine::TrialRenderer>(model, scene.render);
   }
-  std::unique_ptr<engine::RenderedSight> sight;
-  if (looks) sight = std::make_unique<engine::RenderedSight>(*renderer, *setup.world);
+  const std::unique_ptr<engine::RenderedSight> sight = engine::SightFor(setup, renderer.get());
   const engine::TrialResult result = engine::RunSetupTrial(setup, sight.get());
   const engine::TrialSummary summary = engine::Summarize(setup, result);
   nlohmann::ordered_json json;

@@ -85,12 +85,11 @@ std::vector<TrialRow> RunSweep(const std::vector<Scene>& scenes, const SweepOpti
     row.exit_distance_m = (row.pose.human.position - base.goal).norm();
     const Scene scene = TrialScene(base, row.pose, job.method, row.seed);
     const TrialSetup setup = MakeTrialSetup(scene, models[job.scene]);
-    std::unique_ptr<RenderedSight> sight;
-    if (LooksAtImages(setup)) {
-      std::unique_ptr<TrialRenderer>& renderer = renderers[job.scene];
-      if (!renderer) renderer = std::make_unique<TrialRenderer>(setup, scene.render);
-      sight = std::make_unique<RenderedSight>(*renderer, *setup.world);
+    std::unique_ptr<TrialRenderer>& renderer = renderers[job.scene];
+    if (LooksAtImages(setup) && !renderer) {
+      renderer = std::make_unique<TrialRenderer>(setup, scene.render);
     }
+    const std::unique_ptr<RenderedSight> sight = SightFor(setup, renderer.get());
     row.summary = Summarize(setup, RunSetupTrial(setup, sight.get()));
     return row;
   };

@@ -1,6 +1,9 @@
 #include "engine/recording/rendered_sight.h"
 
 #include <chrono>
+#include <stdexcept>
+
+#include "engine/sim/trial_human.h"
 
 namespace evacsim::engine {
 namespace {
@@ -37,6 +40,12 @@ UavPercept RenderedSight::Look(const Pose2& self, const Pose2& uav) {
   p.bearing_rad = detection_.bearing_rad;
   p.range_m = detection_.range_m;
   return p;
+}
+
+std::unique_ptr<RenderedSight> SightFor(const TrialSetup& setup, TrialRenderer* renderer) {
+  if (!LooksAtImages(setup)) return nullptr;
+  if (!renderer) throw std::invalid_argument("the person looks at images: a renderer is needed");
+  return std::make_unique<RenderedSight>(*renderer, *setup.world);
 }
 
 }  // namespace evacsim::engine

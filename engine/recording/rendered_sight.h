@@ -3,11 +3,13 @@
 // pixels. The person is given the detection only (DESIGN.md, "Seeing the UAV").
 #pragma once
 
+#include <memory>
 #include <opencv2/core.hpp>
 
 #include "engine/humans/uav_sight.h"
 #include "engine/perception/uav_detector.h"
 #include "engine/recording/trial_renderer.h"
+#include "engine/sim/trial_setup.h"
 #include "engine/world/world.h"
 
 namespace evacsim::engine {
@@ -38,5 +40,10 @@ class RenderedSight : public UavSight {
   double render_ms_ = 0.0;
   double detect_ms_ = 0.0;
 };
+
+// The sight of a setup's person through `renderer`: a rendered one when they
+// look at images (LooksAtImages), else null. Throws std::invalid_argument
+// when they need one and `renderer` is null.
+std::unique_ptr<RenderedSight> SightFor(const TrialSetup& setup, TrialRenderer* renderer);
 
 }  // namespace evacsim::engine

@@ -40,7 +40,9 @@ evacsim_test_labels(engine_tests
     RunSweep.EveryRowHasItsScenesSolverAndTheStructuredOneIsTheSameOnTwoWorkers
     WorldScenes.ScenesLoadAndRoute
     SceneMapWorldSharedData.DepotSceneRoutesOverTheOfflineMapWithContext
+    RenderSight.AClosedLoopCampusRunWithTheVisionPersonReachesTheExit
   SLOW
+    RenderSight.AClosedLoopCampusRunWithTheVisionPersonReachesTheExit
     TrialOnMap.MazeSceneGuidedRunReachesTheExitWithoutCollision
     TrialOnMap.SimpleSceneGuidedRunReachesTheExitWithoutCollision
     SceneMapWorldSharedData.DepotSceneRoutesOverTheOfflineMapWithContext
