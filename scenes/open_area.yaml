@@ -60,13 +60,18 @@ guidance:
 
 # The simulated person: a cone of view with line of sight. Seeing the UAV more
 # than stop_distance away, they walk toward it; otherwise they turn to scan.
+# (Mesh worlds also have `vision`: the person follows their rendered view,
+# perception_rate looks a second; and `keys`: a key file, keys_file, replayed,
+# turning at turn_rate. See DESIGN.md, "Who is guided".)
 human:
-  model: cone
+  model: cone        # cone | vision | keys
   fov_deg: 90.0      # field of view (degrees)
   range: 7.5         # viewing distance (m)
   speed: 1.0         # walking speed (m/s)
   stop_distance: 1.0 # they stop this close to the UAV (m)
   scan_rate: 0.8     # turn rate while scanning (rad/s)
+  turn_rate: 1.2     # keys: turn rate while a turn key is held (rad/s)
+  perception_rate: 10 # vision: looks per second (Hz)
   eye_height: 1.6    # mesh worlds: sight starts this high above the floor (m)
 
 # The UAV: in a mesh world it flies at this fixed height above the floor; its

@@ -239,7 +239,16 @@ const BadCase kBadCases[] = {
     {"ZeroDt", 13, "  dt: 0", 13, "'sim.dt' must be > 0 (got '0')"},
     {"NegativeSpeed", 9, "  speed: -1", 9, "'human.speed' must be >= 0 (got '-1')"},
     {"NegativeFov", 9, "  fov_deg: -90", 9, "'human.fov_deg' must be in (0, 360] (got '-90')"},
-    {"UnknownHumanModel", 9, "  model: robot", 9, "'human.model' must be cone (got 'robot')"},
+    {"UnknownHumanModel", 9, "  model: robot", 9,
+     "'human.model' must be cone, vision or keys (got 'robot')"},
+    {"VisionInA2DWorld", 9, "  model: vision", 0,
+     "human.model vision looks at a rendered view: it needs a mesh world (world.mesh)"},
+    {"KeysWithoutAFile", 9, "  model: keys", 0,
+     "human.model keys needs human.keys_file (the key file to replay)"},
+    {"PerceptionRateTooHigh", 9, "  perception_rate: 1000", 9,
+     "'human.perception_rate' must be in [1, 100] Hz (got '1000')"},
+    {"ZeroTurnRate", 9, "  turn_rate: 0", 9,
+     "'human.turn_rate' must be in (0, 20] rad/s (got '0')"},
     {"UnknownMethod", 11, "  method: greedy", 11,
      "'guidance.method' must be context, no-context or hand-off (got 'greedy')"},
     {"UnknownViewpointRule", 11, "  viewpoint: sideways", 11,
@@ -337,6 +346,27 @@ TEST(Scene, UnreachableGoalIsAnErrorNamingTheGoalLine) {
   EXPECT_EQ(LoadError(path), path.string() +
                                  ":5: goal (25, 0) cannot be reached from start.uav: no chain of "
                                  "overlapping world ellipses joins them");
+}
+
+TEST(Scene, TheKeyFilePersonReadsTheirKeyFileBesideTheScene) {
+  TempDir dir;
+  std::string text;
+  for (const auto& l : kBase) {
+    text += l == "human:" ? l + "\n  model: keys\n  keys_file: walk.keys\n  turn_rate: 0.7\n"
+                          : l + "\n";
+  }
+  dir.Write("walk.keys", "0.5 press forward\n2.0 release forward\n");
+  const auto path = dir.Write("keys.yaml", text);
+  const TrialSetup setup = MakeTrialSetup(LoadScene(path));
+  EXPECT_EQ(setup.person.model, HumanModel::kKeys);
+  EXPECT_EQ(setup.person.keys.turn_rate_rps, 0.7);
+  ASSERT_EQ(setup.person.key_script.holds.size(), 1u);
+  EXPECT_EQ(setup.person.key_script.holds[0].press_s, 0.5);
+  EXPECT_EQ(setup.person.key_script.holds[0].release_s, 2.0);
+  // A bad key file fails the load with its own file and line.
+  const auto keys = dir.Write("walk.keys", "0.5 press forward\n0.1 release forward\n");
+  const std::string error = LoadError(path);
+  EXPECT_EQ(error.rfind(keys.string() + ":2: ", 0), 0u) << error;
 }
 
 TEST(Scene, MissingFileCannotBeRead) {
