@@ -249,6 +249,8 @@ const BadCase kBadCases[] = {
      "'human.perception_rate' must be in [1, 100] Hz (got '1000')"},
     {"ZeroTurnRate", 9, "  turn_rate: 0", 9,
      "'human.turn_rate' must be in (0, 20] rad/s (got '0')"},
+    {"OddPerceptionWidth", 0, "render: {perception: {width: 321}}", 14,
+     "'render.perception.width' must be an even number of pixels in [16, 8192]"},
     {"UnknownMethod", 11, "  method: greedy", 11,
      "'guidance.method' must be context, no-context or hand-off (got 'greedy')"},
     {"UnknownViewpointRule", 11, "  viewpoint: sideways", 11,
