@@ -1,7 +1,8 @@
 # What every engine folder uses: poses and angles, statistics, file reading
-# and atomic writing, the YAML reader, the worker pool.
+# and atomic writing, text quoted in messages, the YAML reader, the worker pool.
 evacsim_library(evacsim_common engine/common
   atomic_file.cc
+  printable.cc
   read_file.cc
   statistics.cc
   worker_pool.cc

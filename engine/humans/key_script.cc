@@ -8,6 +8,7 @@
 #include <string_view>
 #include <system_error>
 
+#include "engine/common/printable.h"
 #include "engine/common/read_file.h"
 
 namespace evacsim::engine {
@@ -15,23 +16,6 @@ namespace evacsim::engine {
 namespace {
 
 constexpr double kForever = std::numeric_limits<double>::infinity();
-
-// `text` with anything unprintable escaped, short enough for a message.
-std::string Printable(std::string_view text, size_t max_chars = 40) {
-  std::string out;
-  for (size_t i = 0; i < text.size() && i < max_chars; ++i) {
-    const unsigned char ch = static_cast<unsigned char>(text[i]);
-    if (ch >= 0x20 && ch < 0x7f && ch != '\\') {
-      out += static_cast<char>(ch);
-    } else {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\x%02x", ch);
-      out += buf;
-    }
-  }
-  if (text.size() > max_chars) out += "...";
-  return out;
-}
 
 std::string Seconds(double t) {
   char buf[32];

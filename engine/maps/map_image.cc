@@ -6,6 +6,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <string>
 
+#include "engine/common/printable.h"
 #include "engine/common/read_file.h"
 #include "engine/maps/map_server.h"
 
@@ -17,23 +18,6 @@ namespace fs = std::filesystem;
 
 [[noreturn]] void Fail(const fs::path& file, const std::string& problem) {
   throw MapError(file.string() + ": " + problem);
-}
-
-// `text` with anything unprintable escaped, short enough for a message.
-std::string Printable(const std::string& text, size_t max_chars = 40) {
-  std::string out;
-  for (size_t i = 0; i < text.size() && i < max_chars; ++i) {
-    const unsigned char ch = static_cast<unsigned char>(text[i]);
-    if (ch >= 0x20 && ch < 0x7f && ch != '\\') {
-      out += static_cast<char>(ch);
-    } else {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\x%02x", ch);
-      out += buf;
-    }
-  }
-  if (text.size() > max_chars) out += "...";
-  return out;
 }
 
 bool IsSpace(char ch) {
