@@ -34,10 +34,12 @@ void Paint(const TriangleMesh::Color& color, TriangleMesh* mesh) {
 
 void AppendTransformed(const TriangleMesh& part, const Eigen::Isometry3f& pose, TriangleMesh* out) {
   const int offset = static_cast<int>(out->vertices.size());
-  // Colours stay one per vertex: a white fill for whichever side has none.
-  if (out->colors.empty() && !part.colors.empty()) out->colors.assign(out->vertices.size(), kWhite);
+  // Colours stay one per vertex: a white fill for whichever side has none
+  // (an empty mesh has no colours yet, and takes the part's).
+  const bool coloured = !out->colors.empty() || !part.colors.empty();
+  if (coloured) out->colors.resize(out->vertices.size(), kWhite);
   for (const Eigen::Vector3f& v : part.vertices) out->vertices.push_back(pose * v);
-  if (!out->colors.empty()) {
+  if (coloured) {
     if (part.colors.size() == part.vertices.size())
       out->colors.insert(out->colors.end(), part.colors.begin(), part.colors.end());
     else

@@ -12,16 +12,18 @@ constexpr float kPi = 3.14159265358979f;
 constexpr float kReferenceSpanM = 0.5f;  // the span the dimensions below are given for
 
 // The frame's dimensions at the reference span, in metres.
-constexpr float kBodyRadius = 0.08f;  // 0.16 m across
-constexpr float kBodyHeight = 0.06f;  // its orange sides show the marker from any side
-constexpr float kPlateRadius = 0.066f;
+// The body is large enough that, 16 m off (the whole UAV 8 px across in a
+// 320 px, 70 degree view), its orange side still covers two pixels or more.
+constexpr float kBodyRadius = 0.1f;  // 0.2 m across
+constexpr float kBodyHeight = 0.1f;  // its orange sides show the marker from any side
+constexpr float kPlateRadius = 0.083f;
 constexpr float kPlateThickness = 0.006f;
 constexpr float kArmHalfWidth = 0.011f;
 constexpr float kArmHalfHeight = 0.008f;
 constexpr float kMotorRadius = 0.016f;
 constexpr float kMotorHeight = 0.024f;
-constexpr float kRotorGap = 0.006f;       // between the motor's top and the disc
-constexpr float kDiscThickness = 0.012f;  // a rotor guard seen edge-on still shows its colour
+constexpr float kRotorGap = 0.006f;      // between the motor's top and the disc
+constexpr float kDiscThickness = 0.03f;  // a rotor guard seen edge-on still shows its colour
 constexpr float kHubRadius = 0.007f;
 constexpr float kLegOffset = 0.045f;  // the legs' and skids' distance from the axes
 constexpr float kLegHalfWidth = 0.005f;

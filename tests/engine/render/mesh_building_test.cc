@@ -111,6 +111,13 @@ TEST(MeshBuilding, AppendTransformedPaintsAColourlessPartWhite) {
   EXPECT_EQ(out.colors[8], (TriangleMesh::Color{255, 255, 255}));
 }
 
+TEST(MeshBuilding, AppendTransformedKeepsTheColoursOfThePartItStartsAMeshWith) {
+  TriangleMesh out;
+  AppendTransformed(Box({1, 1, 1}, kRed), Eigen::Isometry3f::Identity(), &out);
+  ASSERT_EQ(out.colors.size(), 8u);
+  for (const TriangleMesh::Color& c : out.colors) EXPECT_EQ(c, kRed);
+}
+
 TEST(MeshBuilding, PrimitivesRefuseBadSizes) {
   EXPECT_THROW(Box({0.1f, 0.0f, 0.1f}, kRed), std::invalid_argument);
   EXPECT_THROW(Prism(0.1f, 0.1f, 2, kRed), std::invalid_argument);

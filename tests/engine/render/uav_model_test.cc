@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <stdexcept>
 
@@ -70,6 +71,25 @@ TEST(UavModel, TheBodyIsToppedWithTheMarkerColour) {
     ASSERT_NE(top, nullptr);
     EXPECT_EQ(*top, marker);
   }
+}
+
+// The sides too: from the person's eye, a little below the UAV, the body's
+// sides are most of the marker it shows.
+TEST(UavModel, TheBodysSidesAreTheMarkerColour) {
+  const UavModelParams p;
+  const TriangleMesh uav = UavModel(p);
+  int sides = 0;
+  for (int t = 0; t < TriangleCount(uav); ++t) {
+    const Eigen::Vector3f c = Centroid(uav, t);
+    if (std::abs(UnitNormal(uav, t).z()) > 0.1f || c.head<2>().norm() > 0.105f) continue;
+    // Not the arms' sides through the body (near z = 0), nor the legs below.
+    if (std::abs(c.z()) < 0.01f || std::abs(c.z()) > 0.04f) continue;
+    ++sides;
+    const TriangleMesh::Color* colour = FaceColor(uav, t);
+    ASSERT_NE(colour, nullptr);
+    EXPECT_EQ(*colour, p.marker) << t;
+  }
+  EXPECT_GE(sides, 16);  // the octagon's eight quads
 }
 
 TEST(UavModel, TheFrontRotorsDifferInColourFromTheBackOnes) {
