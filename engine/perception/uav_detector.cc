@@ -2,11 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 #include <stdexcept>
 #include <string>
 #include <vector>
-
-#include <opencv2/imgproc.hpp>
 
 #include "engine/common/check_parameter.h"
 
@@ -20,8 +19,8 @@ namespace {
 struct HueBand {
   int lo, hi;
 };
-constexpr HueBand kOrange{4, 20};     // the body and top plate (255, 100, 0): hue 12
-constexpr HueBand kCyan{86, 102};     // the front rotor guards (0, 220, 255): hue 94
+constexpr HueBand kOrange{4, 20};      // the body and top plate (255, 100, 0): hue 12
+constexpr HueBand kCyan{86, 102};      // the front rotor guards (0, 220, 255): hue 94
 constexpr HueBand kMagenta{152, 170};  // the back ones (255, 0, 170): hue 160
 constexpr int kMinSaturation = 180;
 constexpr int kMinValue = 60;  // the darkest shading is 0.45 of the colour
@@ -42,9 +41,12 @@ cv::Mat MarkerKinds(const cv::Mat& bgr) {
     for (int x = 0; x < hsv.cols; ++x) {
       const int h = in[x][0], s = in[x][1], v = in[x][2];
       if (s < kMinSaturation || v < kMinValue) continue;
-      if (h >= kOrange.lo && h <= kOrange.hi) out[x] = 1;
-      else if (h >= kCyan.lo && h <= kCyan.hi) out[x] = 2;
-      else if (h >= kMagenta.lo && h <= kMagenta.hi) out[x] = 4;
+      if (h >= kOrange.lo && h <= kOrange.hi)
+        out[x] = 1;
+      else if (h >= kCyan.lo && h <= kCyan.hi)
+        out[x] = 2;
+      else if (h >= kMagenta.lo && h <= kMagenta.hi)
+        out[x] = 4;
     }
   }
   return kinds;
@@ -66,9 +68,8 @@ int Gap(const cv::Rect& a, const cv::Rect& b) {
 // and body): from the largest blob, blobs nearer than the group's own size
 // join it until none does.
 Blob GroupAroundLargest(std::vector<Blob> blobs) {
-  std::sort(blobs.begin(), blobs.end(), [](const Blob& a, const Blob& b) {
-    return a.pixels > b.pixels;
-  });
+  std::sort(blobs.begin(), blobs.end(),
+            [](const Blob& a, const Blob& b) { return a.pixels > b.pixels; });
   Blob group = blobs.front();
   std::vector<bool> used(blobs.size(), false);
   used[0] = true;
@@ -86,6 +87,29 @@ Blob GroupAroundLargest(std::vector<Blob> blobs) {
   return group;
 }
 
+// The marker kinds in a group's box, and the box of its body's orange
+// within it (empty if none).
+struct GroupColours {
+  int kinds = 0;
+  cv::Rect body;
+};
+
+GroupColours ColoursIn(const cv::Mat& roi) {
+  GroupColours c;
+  int x0 = roi.cols, y0 = roi.rows, x1 = -1, y1 = -1;
+  for (int y = 0; y < roi.rows; ++y) {
+    const unsigned char* row = roi.ptr<unsigned char>(y);
+    for (int x = 0; x < roi.cols; ++x) {
+      c.kinds |= row[x];
+      if (row[x] != 1) continue;
+      x0 = std::min(x0, x), x1 = std::max(x1, x);
+      y0 = std::min(y0, y), y1 = std::max(y1, y);
+    }
+  }
+  if (x1 >= 0) c.body = cv::Rect(x0, y0, x1 - x0 + 1, y1 - y0 + 1);
+  return c;
+}
+
 }  // namespace
 
 double ImageCamera::FocalPx() const {
@@ -94,6 +118,7 @@ double ImageCamera::FocalPx() const {
 
 void UavDetectorParams::Validate() const {
   CheckParameter("detector.span", span_m, span_m > 0.0);
+  CheckParameter("detector.body", body_m, body_m > 0.0 && body_m <= span_m);
   CheckParameter("detector.min_pixels", min_pixels, min_pixels >= 1);
 }
 
@@ -112,30 +137,34 @@ UavDetection UavDetector::Detect(const cv::Mat& bgr, const ImageCamera& camera) 
   const int n = cv::connectedComponentsWithStats(kinds > 0, labels, stats, centroids, 8, CV_32S);
   std::vector<Blob> blobs;
   for (int i = 1; i < n; ++i) {
-    blobs.push_back({cv::Rect(stats.at<int>(i, cv::CC_STAT_LEFT), stats.at<int>(i, cv::CC_STAT_TOP),
-                              stats.at<int>(i, cv::CC_STAT_WIDTH),
-                              stats.at<int>(i, cv::CC_STAT_HEIGHT)),
-                     stats.at<int>(i, cv::CC_STAT_AREA)});
+    blobs.push_back(
+        {cv::Rect(stats.at<int>(i, cv::CC_STAT_LEFT), stats.at<int>(i, cv::CC_STAT_TOP),
+                  stats.at<int>(i, cv::CC_STAT_WIDTH), stats.at<int>(i, cv::CC_STAT_HEIGHT)),
+         stats.at<int>(i, cv::CC_STAT_AREA)});
   }
   if (blobs.empty()) return d;
   const Blob uav = GroupAroundLargest(std::move(blobs));
   if (uav.pixels < params_.min_pixels) return d;
 
-  int mask_kinds = 0;
-  const cv::Mat roi = kinds(uav.box);
-  for (int y = 0; y < roi.rows; ++y) {
-    for (int x = 0; x < roi.cols; ++x) mask_kinds |= roi.at<unsigned char>(y, x);
-  }
-  const int colours = (mask_kinds & 1) + ((mask_kinds >> 1) & 1) + ((mask_kinds >> 2) & 1);
+  const GroupColours colours = ColoursIn(kinds(uav.box));
   const double f = camera.FocalPx();
   d.seen = true;
+  // The body is at the UAV's centre, where the rotors around it need not be
+  // (perspective, a rotor hidden): its box, where it shows, gives the bearing.
+  const cv::Rect centre = colours.body.area() > 0 ? colours.body + uav.box.tl() : uav.box;
   // Pixel centres: the box covers [x, x + width) so its middle is at x + width / 2.
-  d.center_px = cv::Point2d(uav.box.x + 0.5 * uav.box.width, uav.box.y + 0.5 * uav.box.height);
+  d.center_px = cv::Point2d(centre.x + 0.5 * centre.width, centre.y + 0.5 * centre.height);
   d.bearing_rad = std::atan((0.5 * camera.width - d.center_px.x) / f);
   d.elevation_rad = std::atan((0.5 * camera.height - d.center_px.y) / f);
   d.size_px = uav.box.width;
-  d.range_m = f * kMeanWidthPerSpan * params_.span_m / d.size_px;
-  d.confidence = std::min(1.0, uav.pixels / 12.0) * (colours + 1) / 4.0;
+  // The range from the span when rotors widen the group beyond the body,
+  // else (rotors too thin to show, or hidden) from the body's own width.
+  const bool rotors = (colours.kinds & 6) != 0 && uav.box.width > 2 * colours.body.width;
+  d.range_m = rotors ? f * kMeanWidthPerSpan * params_.span_m / uav.box.width
+                     : f * params_.body_m / std::max(1, colours.body.width);
+  const int kinds_seen =
+      (colours.kinds & 1) + ((colours.kinds >> 1) & 1) + ((colours.kinds >> 2) & 1);
+  d.confidence = std::min(1.0, uav.pixels / 12.0) * (kinds_seen + 1) / 4.0;
   return d;
 }
 

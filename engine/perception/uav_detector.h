@@ -27,8 +27,9 @@ struct UavDetection {
 };
 
 struct UavDetectorParams {
-  double span_m = 0.5;  // the UAV's rotor-rim-to-rim extent (UavModelParams::span_m)
-  int min_pixels = 2;   // marker pixels, at least, in a detection
+  double span_m = 0.5;    // the UAV's rotor-rim-to-rim extent (UavModelParams::span_m)
+  double body_m = 0.2;    // its orange body's width (UavModel: 0.4 of the span)
+  int min_pixels = 2;     // marker pixels, at least, in a detection
   void Validate() const;  // throws std::invalid_argument naming the field
 };
 

@@ -1,13 +1,14 @@
 # The engine's tests, in one binary; each folder lists its own sources.
 evacsim_test_binary(engine_tests unit)
 target_link_libraries(engine_tests PRIVATE
-  evacsim_batch evacsim_scene evacsim_sim evacsim_maps evacsim_pictures evacsim_recording evacsim_render evacsim_render_core
+  evacsim_batch evacsim_scene evacsim_sim evacsim_maps evacsim_perception_eval evacsim_perception evacsim_pictures evacsim_recording evacsim_render evacsim_render_core
   evacsim_world evacsim_humans evacsim_common evacsim_guidance
   opencv_core opencv_imgcodecs opencv_videoio)  # tests that write and read back images and video
 add_subdirectory(batch)
 add_subdirectory(common)
 add_subdirectory(humans)
 add_subdirectory(maps)
+add_subdirectory(perception)
 add_subdirectory(pictures)
 add_subdirectory(render)
 add_subdirectory(scene)
@@ -40,6 +41,7 @@ evacsim_test_labels(engine_tests
     WorldScenes.ScenesLoadAndRoute
     SceneMapWorldSharedData.DepotSceneRoutesOverTheOfflineMapWithContext
   SLOW
+    RenderDetector.OnGeneratedCampusViewsFindsTheUavWhereItShowsAndNothingElse
     TrialOnMap.MazeSceneGuidedRunReachesTheExitWithoutCollision
     TrialOnMap.SimpleSceneGuidedRunReachesTheExitWithoutCollision
     SceneMapWorldSharedData.DepotSceneRoutesOverTheOfflineMapWithContext

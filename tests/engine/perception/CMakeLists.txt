@@ -1,0 +1,2 @@
+target_sources(engine_tests PRIVATE
+  uav_detector_test.cc)
