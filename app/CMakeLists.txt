@@ -2,6 +2,7 @@
 add_executable(evacsim
   main.cc
   bench/bench_command.cc
+  bench/detect_bench.cc
   bench/map_bench.cc
   bench/mpc_bench.cc
   bench/render_bench.cc
@@ -17,8 +18,9 @@ file(MAKE_DIRECTORY "${app_root}")
 file(CREATE_LINK "${CMAKE_CURRENT_SOURCE_DIR}" "${app_root}/app" SYMBOLIC)
 target_include_directories(evacsim PRIVATE "${app_root}")
 target_link_libraries(evacsim PRIVATE
-  evacsim_batch evacsim_recording evacsim_scene evacsim_sim evacsim_maps evacsim_pictures evacsim_world
-  evacsim_common evacsim_guidance CLI11::CLI11)
+  evacsim_batch evacsim_perception_eval evacsim_recording evacsim_scene evacsim_sim evacsim_maps evacsim_pictures evacsim_world
+  evacsim_common evacsim_guidance CLI11::CLI11
+  opencv_imgcodecs)  # bench detect --misses
 target_compile_options(evacsim PRIVATE ${EVACSIM_WARNINGS})
 # ./build/evacsim, as the README and setup.sh call it.
 set_target_properties(evacsim PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")

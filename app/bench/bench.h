@@ -11,5 +11,6 @@ void AddMapBench(CLI::App* bench);     // map_bench.cc: offline-map builds and q
 void AddTrialsBench(CLI::App* bench);  // trials_bench.cc: sweep throughput
 void AddWorldBench(CLI::App* bench);   // world_bench.cc: the 3D world of a mesh scene
 void AddRenderBench(CLI::App* bench);  // render_bench.cc: off-screen frames of a mesh scene
+void AddDetectBench(CLI::App* bench);  // detect_bench.cc: the UAV detector on rendered views
 
 }  // namespace evacsim::app

@@ -10,7 +10,8 @@ void AddBenchCommand(CLI::App& app) {
   bench->require_subcommand(0, 1);
   bench->callback([bench] {
     if (bench->get_subcommands().empty()) {
-      throw CLI::ValidationError("bench needs a benchmark: mpc, map, trials, world or render");
+      throw CLI::ValidationError(
+          "bench needs a benchmark: mpc, map, trials, world, render or detect");
     }
   });
   AddMpcBench(bench);
@@ -18,6 +19,7 @@ void AddBenchCommand(CLI::App& app) {
   AddTrialsBench(bench);
   AddWorldBench(bench);
   AddRenderBench(bench);
+  AddDetectBench(bench);
 }
 
 }  // namespace evacsim::app
