@@ -155,14 +155,15 @@ bool DrawEdge(const WorldModel& w, Draws* draws, Actors* a) {
     last = next;
   }
   if (edges.empty()) return false;
-  const int j = edges[std::min<std::size_t>(edges.size() - 1, draws->Uniform(0, edges.size()))];
+  const auto pick = static_cast<std::size_t>(draws->Uniform(0, double(edges.size())));
+  const int j = edges[std::min(edges.size() - 1, pick)];
   double blocked = (-30 + 0.5 * j) * kDeg, seen = blocked + 0.5 * kDeg;
   if (clear(blocked)) std::swap(blocked, seen);
   for (int k = 0; k < 10; ++k) {
     const double mid = 0.5 * (blocked + seen);
     (clear(mid) ? seen : blocked) = mid;
   }
-  const double half_span = std::atan(0.25 / range);
+  const double half_span = std::atan(0.5 * UavModelParams{}.span_m / range);
   const double side = seen > blocked ? 1.0 : -1.0;
   if (!clear(seen + side * draws->Uniform(0.0, 1.0) * half_span)) return false;
   return !w.world->UavCollides(a->uav.head<2>());
