@@ -11,7 +11,7 @@ void AddBenchCommand(CLI::App& app) {
   bench->callback([bench] {
     if (bench->get_subcommands().empty()) {
       throw CLI::ValidationError(
-          "bench needs a benchmark: mpc, map, trials, world, render or trial3d");
+          "bench needs a benchmark: mpc, map, trials, world, render, detect or trial3d");
     }
   });
   AddMpcBench(bench);
@@ -19,6 +19,7 @@ void AddBenchCommand(CLI::App& app) {
   AddTrialsBench(bench);
   AddWorldBench(bench);
   AddRenderBench(bench);
+  AddDetectBench(bench);
   AddTrial3dBench(bench);
 }
 

@@ -87,6 +87,29 @@ Blob GroupAroundLargest(std::vector<Blob> blobs) {
   return group;
 }
 
+// The marker kinds in a group's box, and the box of its body's orange
+// within it (empty if none).
+struct GroupColours {
+  int kinds = 0;
+  cv::Rect body;
+};
+
+GroupColours ColoursIn(const cv::Mat& roi) {
+  GroupColours c;
+  int x0 = roi.cols, y0 = roi.rows, x1 = -1, y1 = -1;
+  for (int y = 0; y < roi.rows; ++y) {
+    const unsigned char* row = roi.ptr<unsigned char>(y);
+    for (int x = 0; x < roi.cols; ++x) {
+      c.kinds |= row[x];
+      if (row[x] != 1) continue;
+      x0 = std::min(x0, x), x1 = std::max(x1, x);
+      y0 = std::min(y0, y), y1 = std::max(y1, y);
+    }
+  }
+  if (x1 >= 0) c.body = cv::Rect(x0, y0, x1 - x0 + 1, y1 - y0 + 1);
+  return c;
+}
+
 }  // namespace
 
 double ImageCamera::FocalPx() const {
@@ -95,6 +118,7 @@ double ImageCamera::FocalPx() const {
 
 void UavDetectorParams::Validate() const {
   CheckParameter("detector.span", span_m, span_m > 0.0);
+  CheckParameter("detector.body", body_m, body_m > 0.0 && body_m <= span_m);
   CheckParameter("detector.min_pixels", min_pixels, min_pixels >= 1);
 }
 
@@ -122,21 +146,25 @@ UavDetection UavDetector::Detect(const cv::Mat& bgr, const ImageCamera& camera) 
   const Blob uav = GroupAroundLargest(std::move(blobs));
   if (uav.pixels < params_.min_pixels) return d;
 
-  int mask_kinds = 0;
-  const cv::Mat roi = kinds(uav.box);
-  for (int y = 0; y < roi.rows; ++y) {
-    for (int x = 0; x < roi.cols; ++x) mask_kinds |= roi.at<unsigned char>(y, x);
-  }
-  const int colours = (mask_kinds & 1) + ((mask_kinds >> 1) & 1) + ((mask_kinds >> 2) & 1);
+  const GroupColours colours = ColoursIn(kinds(uav.box));
   const double f = camera.FocalPx();
   d.seen = true;
+  // The body is at the UAV's centre, where the rotors around it need not be
+  // (perspective, a rotor hidden): its box, where it shows, gives the bearing.
+  const cv::Rect centre = colours.body.area() > 0 ? colours.body + uav.box.tl() : uav.box;
   // Pixel centres: the box covers [x, x + width) so its middle is at x + width / 2.
-  d.center_px = cv::Point2d(uav.box.x + 0.5 * uav.box.width, uav.box.y + 0.5 * uav.box.height);
+  d.center_px = cv::Point2d(centre.x + 0.5 * centre.width, centre.y + 0.5 * centre.height);
   d.bearing_rad = std::atan((0.5 * camera.width - d.center_px.x) / f);
   d.elevation_rad = std::atan((0.5 * camera.height - d.center_px.y) / f);
   d.size_px = uav.box.width;
-  d.range_m = f * kMeanWidthPerSpan * params_.span_m / d.size_px;
-  d.confidence = std::min(1.0, uav.pixels / 12.0) * (colours + 1) / 4.0;
+  // The range from the span when rotors widen the group beyond the body,
+  // else (rotors too thin to show, or hidden) from the body's own width.
+  const bool rotors = (colours.kinds & 6) != 0 && uav.box.width > 2 * colours.body.width;
+  d.range_m = rotors ? f * kMeanWidthPerSpan * params_.span_m / uav.box.width
+                     : f * params_.body_m / std::max(1, colours.body.width);
+  const int kinds_seen =
+      (colours.kinds & 1) + ((colours.kinds >> 1) & 1) + ((colours.kinds >> 2) & 1);
+  d.confidence = std::min(1.0, uav.pixels / 12.0) * (kinds_seen + 1) / 4.0;
   return d;
 }
 
