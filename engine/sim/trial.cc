@@ -182,7 +182,12 @@ TrialResult RunTrial(const World& world, const guidance::Route& route, const Tri
     visible_steps += step.visible ? 1 : 0;
     result.collisions += step.collision ? 1 : 0;
     result.steps.push_back(step);
-    if (observer) observer(guide, step);
+    bool stop = false;  // after the step's own ending: a step at the exit has reached it
+    try {
+      if (observer) observer(guide, step);
+    } catch (const StopTrial&) {
+      stop = true;
+    }
     if ((human.pose().position - config.exit).norm() <= config.exit_radius_m) {
       result.reached = true;
       break;
@@ -193,6 +198,10 @@ TrialResult RunTrial(const World& world, const guidance::Route& route, const Tri
       still_since = now;
     } else if (config.stall_time_s > 0.0 && now - still_since >= config.stall_time_s) {
       result.stalled = true;
+      break;
+    }
+    if (stop) {
+      result.stopped = true;
       break;
     }
   }

@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <exception>
 #include <functional>
 #include <memory>
 #include <utility>
@@ -80,6 +81,7 @@ struct TrialStep {
 struct TrialResult {
   bool reached = false;
   bool stalled = false;         // ended early: the human stood still for stall_time_s
+  bool stopped = false;         // ended early: the observer threw StopTrial
   double tmt_s = 0.0;           // time until the human is within exit_radius (or the end)
   double attention_rate = 0.0;  // fraction of steps in which the human sees the UAV
   int collisions = 0;           // steps with the UAV centre outside free space
@@ -89,6 +91,12 @@ struct TrialResult {
 
 // Called after each step with the guide that planned it (for benchmarks).
 using StepObserver = std::function<void(const guidance::Guide&, const TrialStep&)>;
+
+// Thrown by a StepObserver to end the trial after the step it was shown (a
+// person playing it quit): RunTrial returns the steps so far, as stopped.
+struct StopTrial : std::exception {
+  const char* what() const noexcept override { return "the trial was stopped"; }
+};
 
 // The guide's solver and, optionally, the one that solves again what it
 // fails (guidance::Guide). A lone solver converts to it.

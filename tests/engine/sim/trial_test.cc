@@ -104,6 +104,26 @@ TEST(Trial, APersonWhoNeverMovesEndsTheTrialAsStalledAfterStallTime) {
   EXPECT_NEAR(r.tmt_s, 12.0, 1e-9);
 }
 
+// A person playing the trial quits: the observer's StopTrial ends it after
+// the step it was shown, with the figures of the steps so far.
+TEST(Trial, AnObserverThatThrowsStopTrialEndsItAfterThatStep) {
+  const Scene scene = LoadScene(std::string(EVACSIM_SOURCE_DIR) + "/scenes/open_area.yaml");
+  const TrialSetup setup = MakeTrialSetup(scene);
+  int shown = 0;
+  const TrialResult r =
+      RunTrial(*setup.world, setup.route, setup.config, guidance::MakeStructuredSolver(),
+               [&](const guidance::Guide&, const TrialStep&) {
+                 if (++shown == 20) throw StopTrial();
+               });
+  EXPECT_TRUE(r.stopped);
+  EXPECT_FALSE(r.reached);
+  EXPECT_FALSE(r.stalled);
+  EXPECT_EQ(shown, 20);
+  EXPECT_EQ(r.steps.size(), 20u);
+  EXPECT_NEAR(r.tmt_s, 20 * setup.config.dt_s, 1e-9);
+  EXPECT_EQ(r.guide.solves, 20);
+}
+
 TEST(Trial, AWalkingPersonIsNeverStalledEvenWithAShortStallTime) {
   // The person starts 1.5 m behind the UAV and walks at once: moving 0.5 m
   // every few seconds resets the clock.
