@@ -13,15 +13,13 @@
 #include "app/human_option.h"
 #include "app/scene_options.h"
 #include "app/solver_option.h"
+#include "app/trial_report.h"
 #include "engine/common/atomic_file.h"
-#include "engine/pictures/canvas.h"
-#include "engine/pictures/trial_picture.h"
 #include "engine/recording/frame_sequence.h"
 #include "engine/recording/rendered_sight.h"
 #include "engine/scene/scene.h"
 #include "engine/scene/trial_builder.h"
 #include "engine/sim/evaluation.h"
-#include "engine/sim/trajectory_log.h"
 #include "engine/sim/trial_human.h"
 
 namespace evacsim::app {
@@ -46,13 +44,6 @@ struct RunOptions {
   const CLI::Option* seed_option = nullptr;
   const CLI::Option* method_option = nullptr;
 };
-
-std::string Percent(const std::optional<double>& v) {
-  if (!v) return "n/a";
-  char text[32];
-  std::snprintf(text, sizeof text, "%.1f %%", 100.0 * *v);
-  return text;
-}
 
 // The frames and the video: rendered views of a mesh world (the composite
 // for the video), the top-down map video of a 2D one.
@@ -123,40 +114,14 @@ void Run(const RunOptions& options) {
   if (looks) sight = std::make_unique<engine::RenderedSight>(*renderer, *setup.world);
   const engine::TrialResult result = engine::RunSetupTrial(setup, sight.get());
   const engine::TrialSummary summary = engine::Summarize(setup, result);
-  nlohmann::ordered_json json;
-  json["scene"] = scene.file;
-  json["method"] = engine::ToString(scene.guidance.method);
-  json["solver"] = engine::ToString(scene.guidance.solver);
-  json["seed"] = scene.sim.seed;
-  json["human"] = engine::ToString(scene.human.model);
-  if (scene.world.kind == engine::WorldKind::kMesh) {
-    json["messiness"] = engine::ToString(scene.messiness);
-    json["furniture"] = model.furniture.size();
-    json["blocked_pathways"] = model.blocked_pathways;
-  }
-  json.update(engine::ToJson(summary));
+  const nlohmann::ordered_json json = TrialJson(scene, model, summary);
 
   // The trajectory's picture is drawn before the first file is written; the
   // rendered frames and video (mesh worlds) follow.
-  const std::string png = engine::EncodePng(engine::DrawTrialPicture(setup, result));
+  const std::string png = TrialPng(setup, result);
   WriteRenderedOutputs(options, scene, setup, result, views, renderer.get());
-  engine::WriteFileAtomically(out / "trajectory.csv",
-                              engine::FormatTrajectoryCsv(result.steps, setup.config.dt_s));
-  engine::WriteFileAtomically(out / "trajectory.png", png);
-  engine::WriteFileAtomically(out / "summary.json", json.dump(2) + "\n");
-
-  std::printf("%s in %.1f s (geodesic %.1f m, tmt_ratio %s), attention %s, %d collisions\n",
-              result.reached   ? "reached the exit"
-              : result.stalled ? "stalled (the person stood still), did not reach the exit"
-                               : "did not reach the exit",
-              result.tmt_s, summary.geodesic_m,
-              summary.tmt_ratio ? std::to_string(*summary.tmt_ratio).c_str() : "n/a",
-              Percent(summary.attention_rate).c_str(), result.collisions);
-  std::printf(
-      "mpc (%s): median %.2f ms, p95 %.2f ms (%d solves, %d fallbacks, %d brakes, %d regrown, "
-      "%d solver fallbacks)\n",
-      engine::ToString(scene.guidance.solver), summary.mpc_median_ms, summary.mpc_p95_ms,
-      summary.solves, summary.fallbacks, summary.brakes, summary.regrown, summary.solver_fallbacks);
+  WriteTrialFiles(out, setup, result, png, json);
+  PrintTrialLines(scene, result, summary);
   std::printf("wrote trajectory.csv, trajectory.png and summary.json to %s%s%s\n",
               out.string().c_str(), options.video.empty() ? "" : ", and ", options.video.c_str());
   std::printf("%s\n", json.dump().c_str());
