@@ -22,7 +22,7 @@ pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio highgui)
 find_package(assimp 5 REQUIRED)  # mesh files of any format, for the 3D world
 # Bullet's CMake config gives paths relative to nothing (Debian 3.24), so
 # pkg-config; single precision, as the mesh is stored in floats.

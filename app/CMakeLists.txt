@@ -9,6 +9,10 @@ add_executable(evacsim
   bench/trials_bench.cc
   bench/world_bench.cc
   map_command.cc
+  play_command.cc
+  play_frame.cc
+  play_loop.cc
+  play_window.cc
   render_command.cc
   run_command.cc
   trials_command.cc
@@ -19,7 +23,7 @@ file(CREATE_LINK "${CMAKE_CURRENT_SOURCE_DIR}" "${app_root}/app" SYMBOLIC)
 target_include_directories(evacsim PRIVATE "${app_root}")
 target_link_libraries(evacsim PRIVATE
   evacsim_batch evacsim_recording evacsim_scene evacsim_sim evacsim_maps evacsim_pictures evacsim_world
-  evacsim_common evacsim_guidance CLI11::CLI11)
+  evacsim_common evacsim_guidance CLI11::CLI11 opencv_highgui)
 target_compile_options(evacsim PRIVATE ${EVACSIM_WARNINGS})
 # ./build/evacsim, as the README and setup.sh call it.
 set_target_properties(evacsim PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")

@@ -11,5 +11,6 @@ void AddMapCommand(CLI::App& app);
 void AddTrialsCommand(CLI::App& app);
 void AddRenderCommand(CLI::App& app);
 void AddVideoCommand(CLI::App& app);
+void AddPlayCommand(CLI::App& app);
 
 }  // namespace evacsim::app
