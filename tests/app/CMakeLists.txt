@@ -3,6 +3,7 @@ evacsim_test_binary(app_tests integration
   cli_test.cc
   map_cli_test.cc
   mesh_cli_test.cc
+  play_cli_test.cc
   render_cli_test.cc
   trials_cli_test.cc)
 add_dependencies(app_tests evacsim)
@@ -18,4 +19,5 @@ evacsim_test_labels(app_tests
     MeshCli.RunGuidesThePersonAcrossTheCampusAtMediumMessiness
     MeshCli.BenchWorldPrintsItsFiguresAsJson
     MeshCli.MapDrawsTheFlattenedCampusAndHighMessinessClosesTwoPathways
-    RenderCli.FramesPerViewAndAVideoOfThem)
+    RenderCli.FramesPerViewAndAVideoOfThem
+    RenderPlayCli.AScriptedSessionRecordsKeysWhoseReplayWalksTheSameTrajectory)
