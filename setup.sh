@@ -14,7 +14,7 @@ packages=(
   libeigen3-dev coinor-libipopt-dev
   libblas-dev liblapack-dev  # ipopt.pc links -llapack -lblas; the -dev package does not pull them
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
-  libopencv-dev              # images and video (H.264 through its FFmpeg backend, in-process)
+  libopencv-dev              # images, video (H.264 through its FFmpeg backend, in-process), play's window
   libassimp-dev libbullet-dev  # the 3D world: mesh files of any format, collisions and sight
   libosmesa6-dev             # off-screen OpenGL on the CPU (llvmpipe): the rendered views
   libgtest-dev libgmock-dev  # configure reads tests/ in both modes
@@ -22,6 +22,7 @@ packages=(
 if [[ "$mode" == test ]]; then
   packages+=(ffmpeg)   # ffprobe: the CLI test counts the video's frames
   packages+=(python3)  # the asset generators, which a test reruns and compares
+  packages+=(xvfb xauth xdotool)  # play's window: a virtual display (xvfb-run) and the keys sent to it
 fi
 missing=()
 for p in "${packages[@]}"; do

@@ -21,6 +21,8 @@ set(app_root "${PROJECT_BINARY_DIR}/include/evacsim_app")
 file(MAKE_DIRECTORY "${app_root}")
 file(CREATE_LINK "${CMAKE_CURRENT_SOURCE_DIR}" "${app_root}/app" SYMBOLIC)
 target_include_directories(evacsim PRIVATE "${app_root}")
+# opencv_highgui (play's window) brings libGL behind it; libOSMesa, linked directly
+# through evacsim_render, comes first in the lookup, so its gl* functions win.
 target_link_libraries(evacsim PRIVATE
   evacsim_batch evacsim_recording evacsim_scene evacsim_sim evacsim_maps evacsim_pictures evacsim_world
   evacsim_common evacsim_guidance CLI11::CLI11 opencv_highgui)
