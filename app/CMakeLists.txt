@@ -10,6 +10,10 @@ add_executable(evacsim
   bench/trials_bench.cc
   bench/world_bench.cc
   map_command.cc
+  play_command.cc
+  play_frame.cc
+  play_loop.cc
+  play_window.cc
   render_command.cc
   run_command.cc
   trials_command.cc
@@ -18,9 +22,12 @@ set(app_root "${PROJECT_BINARY_DIR}/include/evacsim_app")
 file(MAKE_DIRECTORY "${app_root}")
 file(CREATE_LINK "${CMAKE_CURRENT_SOURCE_DIR}" "${app_root}/app" SYMBOLIC)
 target_include_directories(evacsim PRIVATE "${app_root}")
+# opencv_highgui (play's window) brings libGL behind it; libOSMesa, linked directly
+# through evacsim_render, comes first in the lookup, so its gl* functions win.
 target_link_libraries(evacsim PRIVATE
   evacsim_batch evacsim_perception_eval evacsim_recording evacsim_scene evacsim_sim evacsim_maps evacsim_pictures evacsim_world
   evacsim_common evacsim_guidance CLI11::CLI11
+  opencv_highgui     # play's window
   opencv_imgcodecs)  # bench detect --misses
 target_compile_options(evacsim PRIVATE ${EVACSIM_WARNINGS})
 # ./build/evacsim, as the README and setup.sh call it.

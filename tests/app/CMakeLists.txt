@@ -4,6 +4,7 @@ evacsim_test_binary(app_tests integration
   map_cli_test.cc
   mesh_cli_test.cc
   person_cli_test.cc
+  play_cli_test.cc
   render_cli_test.cc
   trials_cli_test.cc)
 add_dependencies(app_tests evacsim)
@@ -19,4 +20,5 @@ evacsim_test_labels(app_tests
     MeshCli.RunGuidesThePersonAcrossTheCampusAtMediumMessiness
     MeshCli.BenchWorldPrintsItsFiguresAsJson
     MeshCli.MapDrawsTheFlattenedCampusAndHighMessinessClosesTwoPathways
-    RenderCli.FramesPerViewAndAVideoOfThem)
+    RenderCli.FramesPerViewAndAVideoOfThem
+    RenderPlayCli.AScriptedSessionRecordsKeysWhoseReplayWalksTheSameTrajectory)
