@@ -2,6 +2,7 @@
 # the choice of NMPC backend and the trajectory log.
 evacsim_library(evacsim_sim engine/sim
   evaluation.cc
+  failed_solve_recorder.cc
   handoff_trial.cc
   trajectory_log.cc
   trial.cc

@@ -1,10 +1,12 @@
 #include "engine/sim/evaluation.h"
 
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <vector>
 
 #include "engine/common/statistics.h"
+#include "engine/sim/failed_solve_recorder.h"
 #include "engine/sim/trial_human.h"
 #include "guidance/solvers/interior_point_solver.h"
 #include "guidance/solvers/ipopt_solver.h"
@@ -25,7 +27,11 @@ GuideSolvers MakeSimulationSolver(SolverKind kind) {
   if (kind == SolverKind::kIpopt) return GuideSolvers(SimulationIpopt());
   guidance::StructuredSettings settings;
   settings.max_wall_s = std::numeric_limits<double>::infinity();
-  return GuideSolvers(guidance::MakeStructuredSolver(settings), SimulationIpopt());
+  auto structured = guidance::MakeStructuredSolver(settings);
+  if (const char* path = std::getenv(kRecordFailedSolvesVariable)) {
+    structured = RecordFailedSolves(std::move(structured), path);
+  }
+  return GuideSolvers(std::move(structured), SimulationIpopt());
 }
 
 TrialResult RunSetupTrial(const TrialSetup& setup, UavSight* sight, const StepObserver& observer) {

@@ -5,6 +5,7 @@ evacsim_library(evacsim_guidance_nmpc guidance/nmpc
   nmpc_params.cc
   nmpc_problem.cc
   route_follower.cc
+  solve_case.cc
   solve_result.cc
   stage_cost.cc
   unicycle.cc
