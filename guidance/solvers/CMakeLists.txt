@@ -4,6 +4,7 @@
 evacsim_library(evacsim_guidance_solvers guidance/solvers
   block_tridiagonal_ldlt.cc
   bunch_kaufman.cc
+  feasibility_restoration.cc
   interior_point_solver.cc
   ipopt_solver.cc
   stage_kkt.cc)

@@ -10,8 +10,9 @@
 // second-order corrections and fraction-to-the-boundary, a monotone barrier
 // update, least-squares multipliers for a cold start, primal and dual warm
 // starts, and statuses that only call a point a success when it meets the
-// tolerances. There is no restoration phase: where Ipopt would enter one,
-// this solver reports a failure (the guide then asks Ipopt).
+// tolerances. Where the line search fails, a feasibility restoration phase
+// (feasibility_restoration.h) looks for a point the filter accepts, as
+// Ipopt's does.
 #include "guidance/solvers/interior_point_solver.h"
 
 #include <algorithm>
@@ -22,6 +23,8 @@
 #include <utility>
 
 #include "guidance/nmpc/nmpc_solver.h"
+#include "guidance/nmpc/warm_start.h"
+#include "guidance/solvers/feasibility_restoration.h"
 #include "guidance/solvers/stage_kkt.h"
 
 namespace evacsim::guidance {
@@ -56,6 +59,7 @@ constexpr double kMaxLsMultiplier = 1e3;            // [constr_mult_init_max]
 constexpr double kFirstHessianPerturbation = 1e-4;  // [first_hessian_perturbation]
 constexpr double kMaxHessianPerturbation = 1e20;
 constexpr double kJacobianPerturbation = 1e-8;  // [jacobian_regularization_value]
+constexpr double kRestoredTheta = 0.9;          // [required_infeasibility_reduction]
 
 class InteriorPointSolver : public NmpcSolver {
  public:
@@ -66,7 +70,18 @@ class InteriorPointSolver : public NmpcSolver {
     const auto t0 = std::chrono::steady_clock::now();
     Prepare(problem);
     result->iterations = 0;
-    result->status = Run(problem, start, t0, result);
+    result->status = Run(
+        problem, start, start.has_duals ? settings_.warm_max_iter : settings_.max_iter, t0, result);
+    if (start.has_duals && !IsUsable(result->status)) {
+      // A warm start far from the new solution (after a switch of ellipses,
+      // a turn of the person) stalls where a cold start converges (Ipopt
+      // from the same warm start mostly stalls too): the rest of a cold
+      // solve's budget goes to one.
+      const int warm_iterations = result->iterations;
+      ColdStart(problem, problem.input().initial, &cold_start_);
+      result->status = Run(problem, cold_start_, settings_.max_iter - warm_iterations, t0, result);
+      result->iterations += warm_iterations;
+    }
     Iterate& out = result->iterate;
     out.z = z_;
     out.lambda = lambda_;
@@ -95,7 +110,7 @@ class InteriorPointSolver : public NmpcSolver {
   void Prepare(const NmpcProblem& problem);
   void Initialize(const NmpcProblem& problem, const Iterate& start);
   // The iterations, and their steps in order.
-  SolveStatus Run(const NmpcProblem& problem, const Iterate& start,
+  SolveStatus Run(const NmpcProblem& problem, const Iterate& start, int max_iter,
                   std::chrono::steady_clock::time_point t0, SolveResult* result);
   void StartFilter(double mu);
   bool Evaluate(const NmpcProblem& problem);
@@ -120,6 +135,11 @@ class InteriorPointSolver : public NmpcSolver {
   double MinStepSize(const LineSearchBase& base) const;
   bool AcceptablePoint(const LineSearchBase& base, double theta_t, double phi_t, double a,
                        bool* phi_type) const;
+  bool FilterAccepts(double theta, double phi) const;
+  // The restoration phase from the current point, whose line search failed;
+  // kSuccess when the main iterations may go on (its iterations are added
+  // to *iter), else the status to return.
+  SolveStatus Restore(const NmpcProblem& problem, double mu, double phi, int max_iter, int* iter);
   std::pair<double, double> TryPoint(const NmpcProblem& problem, double mu, double a);
   bool LineSearch(const NmpcProblem& problem, double mu, double tau, double phi, double alpha_p,
                   double* alpha, double* alpha_d, double* phi_accepted);
@@ -134,6 +154,8 @@ class InteriorPointSolver : public NmpcSolver {
   StructuredSettings settings_;
   const NmpcProblem* prepared_for_ = nullptr;
   std::unique_ptr<StageKkt> kkt_;
+  std::unique_ptr<FeasibilityRestoration> restoration_;
+  Iterate cold_start_;  // of a warm start that failed
   int n_ = 0, m_ = 0, m_eq_ = 0, m_in_ = 0;
   VectorXd lo_, hi_;
   std::vector<int> lower_, upper_;  // indices with a finite lower / upper bound
@@ -171,6 +193,9 @@ void InteriorPointSolver::Prepare(const NmpcProblem& problem) {
     if (lo_[j] > -kBoundless) lower_.push_back(j);
     if (hi_[j] < kBoundless) upper_.push_back(j);
   }
+  cold_start_.Resize(problem);
+  restoration_ =
+      std::make_unique<FeasibilityRestoration>(problem, kkt_.get(), lo_, hi_, lower_, upper_);
   for (VectorXd* v : {&z_, &zl_, &zu_, &grad_, &rd_, &primal_diag_, &dzl_, &dzu_, &z_trial_}) {
     v->setZero(n_);
   }
@@ -378,12 +403,11 @@ double InteriorPointSolver::Phi(const VectorXd& z, const VectorXd& s, double mu)
   return phi;
 }
 
-SolveStatus InteriorPointSolver::Run(const NmpcProblem& problem, const Iterate& start,
+SolveStatus InteriorPointSolver::Run(const NmpcProblem& problem, const Iterate& start, int max_iter,
                                      std::chrono::steady_clock::time_point t0,
                                      SolveResult* result) {
   Initialize(problem, start);
   const bool warm = start.has_duals;
-  const int max_iter = warm ? settings_.warm_max_iter : settings_.max_iter;
   double mu = warm ? settings_.warm_mu_init : kColdMu;
   const double mu_min = std::min(settings_.tol, kCompInfTol) / (kBarrierTolFactor + 1.0);
   last_delta_w_ = 0.0;
@@ -420,7 +444,11 @@ SolveStatus InteriorPointSolver::Run(const NmpcProblem& problem, const Iterate& 
     const double phi = phi_mu == mu ? phi_accepted : Phi(z_, s_, mu);
     double alpha;
     if (!LineSearch(problem, mu, tau, phi, alpha_p, &alpha, &alpha_d, &phi_accepted)) {
-      return failed;
+      if (acceptable) return failed;
+      const SolveStatus restored = Restore(problem, mu, phi, max_iter - iter, &iter);
+      if (restored != SolveStatus::kSuccess) return restored;
+      phi_mu = -1.0;
+      continue;
     }
     phi_mu = mu;
     TakeStep(mu, alpha, alpha_d);
@@ -488,14 +516,47 @@ double InteriorPointSolver::MinStepSize(const LineSearchBase& base) const {
 // filter, *phi_type says whether the Armijo case decided it.
 bool InteriorPointSolver::AcceptablePoint(const LineSearchBase& base, double theta_t, double phi_t,
                                           double a, bool* phi_type) const {
-  if (!std::isfinite(phi_t) || !std::isfinite(theta_t) || theta_t > theta_max_) return false;
-  for (const auto& [ft, fp] : filter_) {
-    if (theta_t >= ft && phi_t >= fp) return false;
-  }
+  if (!FilterAccepts(theta_t, phi_t)) return false;
   *phi_type = base.switching_possible && a * std::pow(-base.slope, kSwitchPhi) >
                                              kSwitchDelta * std::pow(base.theta, kSwitchTheta);
   if (*phi_type) return phi_t <= base.phi + kArmijo * a * base.slope;
   return theta_t <= (1.0 - kGammaTheta) * base.theta || phi_t <= base.phi - kGammaPhi * base.theta;
+}
+
+bool InteriorPointSolver::FilterAccepts(double theta, double phi) const {
+  if (!std::isfinite(phi) || !std::isfinite(theta) || theta > theta_max_) return false;
+  for (const auto& [ft, fp] : filter_) {
+    if (theta >= ft && phi >= fp) return false;
+  }
+  return true;
+}
+
+// Ipopt's restoration phase: the current point joins the filter, and the
+// restoration iterations run until a point cuts theta by kRestoredTheta and
+// is acceptable to the filter. The main iterations go on from there with
+// fresh multipliers: bound multipliers on the central path (mu / gap) and
+// least-squares constraint multipliers.
+SolveStatus InteriorPointSolver::Restore(const NmpcProblem& problem, double mu, double phi,
+                                         int max_iter, int* iter) {
+  const double theta_r = c_.lpNorm<1>();
+  filter_.emplace_back((1.0 - kGammaTheta) * theta_r, phi - kGammaPhi * theta_r);
+  const auto accepts = [&](const VectorXd& z, const VectorXd& s, const VectorXd& g) {
+    Residuals(g, s, &c_trial_);
+    const double theta = c_trial_.lpNorm<1>();
+    return theta <= kRestoredTheta * theta_r && FilterAccepts(theta, Phi(z, s, mu));
+  };
+  int used = 0;
+  const RestorationOutcome outcome = restoration_->Restore(mu, max_iter, accepts, &z_, &s_, &used);
+  *iter += used;
+  if (outcome == RestorationOutcome::kInfeasible) return SolveStatus::kInfeasible;
+  if (outcome == RestorationOutcome::kFailed)
+    return used >= max_iter ? SolveStatus::kMaxIterations : SolveStatus::kNumericalFailure;
+  problem.Constraints(z_.data(), g_.data());
+  for (int j : lower_) zl_[j] = mu / BarrierGap(j, z_.data(), false);
+  for (int j : upper_) zu_[j] = mu / BarrierGap(j, z_.data(), true);
+  v_ = mu * s_.cwiseInverse();
+  LeastSquaresMultipliers();
+  return SolveStatus::kSuccess;
 }
 
 // The point a along the current step (z_trial_, s_trial_, g_trial_, with its
