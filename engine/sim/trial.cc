@@ -8,7 +8,6 @@
 #include <string>
 
 #include "engine/common/check_parameter.h"
-#include "guidance/mapping/path_position.h"
 
 namespace evacsim::engine {
 
@@ -16,7 +15,6 @@ using guidance::unicycle::State;
 
 void TrialConfig::Validate() const {
   nmpc.Validate();
-  deadlock.Validate();
   human.Validate();
   CheckParameter("guidance.lookahead", lookahead_m, lookahead_m > 0.0);
   CheckParameter("guidance.viewpoint_margin", viewpoint_margin_m, viewpoint_margin_m >= 0.0);
@@ -82,10 +80,18 @@ constexpr double kAheadM = 3.0;
 // point nearest to `from`; nullopt if the path ends within 1e-6 m.
 std::optional<double> PathYawAhead(const std::vector<Eigen::Vector2d>& path,
                                    const Eigen::Vector2d& from, double ahead_m) {
-  const guidance::PathPosition at = guidance::NearestOnPath(path, from);
+  size_t best_seg = 0;
+  double best_t = 0.0, best_d = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i + 1 < path.size(); ++i) {
+    const Eigen::Vector2d d = path[i + 1] - path[i];
+    const double len2 = d.squaredNorm();
+    const double t = len2 > 0.0 ? std::clamp((from - path[i]).dot(d) / len2, 0.0, 1.0) : 0.0;
+    const double dist = (path[i] + t * d - from).norm();
+    if (dist < best_d) best_d = dist, best_seg = i, best_t = t;
+  }
   double left = ahead_m;
-  Eigen::Vector2d p = at.point;
-  for (size_t i = at.segment + 1; i < path.size() && left > 0.0; ++i) {
+  Eigen::Vector2d p = path[best_seg] + best_t * (path[best_seg + 1] - path[best_seg]);
+  for (size_t i = best_seg + 1; i < path.size() && left > 0.0; ++i) {
     const double len = (path[i] - p).norm();
     if (len >= left) {
       p += (path[i] - p) * (left / len);
@@ -98,16 +104,6 @@ std::optional<double> PathYawAhead(const std::vector<Eigen::Vector2d>& path,
   const Eigen::Vector2d d = p - from;
   if (d.norm() < 1e-6) return std::nullopt;
   return Heading(d);
-}
-
-// During a pass (guidance::DeadlockPass) the viewpoint is the pass's, on the
-// route ahead: the NMPC places it at min(r, reach) along human_yaw.
-void AimAtPass(const Eigen::Vector2d& viewpoint, const Eigen::Vector2d& person,
-               guidance::NmpcInput* input) {
-  const Eigen::Vector2d d = viewpoint - person;
-  if (d.norm() < 1e-6) return;
-  input->human_yaw = Heading(d);
-  input->viewpoint_reach = d.norm();
 }
 
 }  // namespace
@@ -138,7 +134,6 @@ TrialResult RunTrial(const World& world, const guidance::Route& route, const Tri
   int visible_steps = 0;
   std::vector<Eigen::Vector2d> path = {config.uav_start.head<2>()};
   path.insert(path.end(), route.waypoints.begin(), route.waypoints.end());
-  guidance::DeadlockPass pass(config.deadlock, path);
   Eigen::Vector2d still_at = human.pose().position;  // where the human last settled
   double still_since = 0.0;
 
@@ -165,10 +160,6 @@ TrialResult RunTrial(const World& world, const guidance::Route& route, const Tri
     }
     input.viewpoint_reach = SightReach(world, last_seen.position, input.human_yaw,
                                        config.nmpc.viewpoint_distance, config.viewpoint_margin_m);
-    input.passing_person =
-        config.break_deadlocks && pass.Update(step.t, last_seen.position, uav.head<2>());
-    if (input.passing_person) AimAtPass(pass.viewpoint(), last_seen.position, &input);
-    step.passing = input.passing_person;
     follower.Update(uav.head<2>(), &input);
     const guidance::GuideCommand& cmd = guide.Step(input, config.dt_s);
     step.leg = follower.leg();
@@ -218,7 +209,6 @@ TrialResult RunTrial(const World& world, const guidance::Route& route, const Tri
   result.attention_rate =
       result.steps.empty() ? 0.0 : static_cast<double>(visible_steps) / result.steps.size();
   result.guide = guide.stats();
-  result.passes = pass.passes();
   return result;
 }
 

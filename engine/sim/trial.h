@@ -16,7 +16,6 @@
 #include "engine/humans/human.h"
 #include "engine/sim/solver_kind.h"
 #include "engine/world/world.h"
-#include "guidance/nmpc/deadlock_pass.h"
 #include "guidance/nmpc/guide.h"
 #include "guidance/nmpc/route_follower.h"
 
@@ -36,10 +35,6 @@ struct TrialConfig {
   // keeps it there and the person, within 1 m of it, never walks. Off: the
   // paper's Eq. 1 throughout.
   bool viewpoint_ahead = true;
-  // Ours (guidance::DeadlockPass): a UAV held behind a person who stands
-  // facing it lifts the personal space until it is ahead. Off: never.
-  bool break_deadlocks = true;
-  guidance::DeadlockPassParams deadlock;
   double context_sum = 0.0;  // sum of P_context in range, when context_at is not set
   // The sum of P_context of the turning points within R of a UAV position
   // (guidance::OfflineMap::ContextSum), evaluated every step; unset: context_sum.
@@ -75,7 +70,6 @@ struct TrialStep {
   double uav_z = 0.0;    // World::UavHeight
   bool visible = false;  // the human sees the UAV (attention)
   bool uav_sees_human = false;
-  bool passing = false;  // the UAV is passing the person (DeadlockPass)
   int leg = 0;  // route leg, i.e. the sequential goal index
   guidance::SolveStatus status = guidance::SolveStatus::kSolverError;
   guidance::CommandSource source = guidance::CommandSource::kBrake;
@@ -91,7 +85,6 @@ struct TrialResult {
   double tmt_s = 0.0;           // time until the human is within exit_radius (or the end)
   double attention_rate = 0.0;  // fraction of steps in which the human sees the UAV
   int collisions = 0;           // steps with the UAV centre outside free space
-  int passes = 0;               // deadlocks the UAV passed the person to break
   guidance::GuideStats guide;
   std::vector<TrialStep> steps;
 };

@@ -6,7 +6,6 @@ evacsim_library(evacsim_guidance_mapping guidance/mapping
   ellipse_route.cc
   free_space_cover.cc
   offline_map.cc
-  path_position.cc
   route_graph.cc
   turning_points.cc)
 target_link_libraries(evacsim_guidance_mapping PUBLIC Eigen3::Eigen)

@@ -58,10 +58,6 @@ struct NmpcInput {
   // the agent stays pinned within the person's stop distance. Infinity: no
   // wall is known (the paper's Eq. 1 as written).
   double viewpoint_reach = std::numeric_limits<double>::infinity();
-  // Ours (DeadlockPass): the agent is passing the person, so their personal
-  // space is off for this solve. The agent flies above head height, so it
-  // can pass close by; the personal space is a comfort term.
-  bool passing_person = false;
 };
 
 // X_h* (Eq. 1) at min(r, input.viewpoint_reach); the goal while the human is

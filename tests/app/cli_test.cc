@@ -87,7 +87,7 @@ TEST(Cli, RunOnTheDefaultSceneWritesTrajectoryPictureAndSummary) {
   ASSERT_GT(csv.size(), 100u);
   EXPECT_EQ(csv[0],
             "t,human_x,human_y,human_z,human_yaw,uav_x,uav_y,uav_z,uav_theta,uav_v,uav_omega,"
-            "visible,goal_index,solve_status,solve_ms,iterations,passing");
+            "visible,goal_index,solve_status,solve_ms,iterations");
 
   const nlohmann::json summary = nlohmann::json::parse(ReadText(out / "summary.json"));
   EXPECT_EQ(summary.at("scene"), "scenes/simple.yaml");

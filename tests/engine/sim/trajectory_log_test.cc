@@ -34,7 +34,7 @@ TEST(TrajectoryCsv, HeaderThenOneRowPerStepAtTheEndOfTheStep) {
   ASSERT_EQ(lines.size(), 3u);
   EXPECT_EQ(lines[0],
             "t,human_x,human_y,human_z,human_yaw,uav_x,uav_y,uav_z,uav_theta,uav_v,uav_omega,"
-            "visible,goal_index,solve_status,solve_ms,iterations,passing");
+            "visible,goal_index,solve_status,solve_ms,iterations");
   const std::vector<std::string> row = Split(lines[2], ',');
   ASSERT_EQ(row.size(), 16u);
   EXPECT_EQ(row[0], "0.200");  // the poses are those after the step
