@@ -7,7 +7,6 @@
 #include "app/play_frame.h"
 #include "app/play_keys.h"
 #include "engine/common/statistics.h"
-#include "engine/recording/trial_actors.h"
 
 namespace evacsim::app {
 
@@ -38,32 +37,31 @@ PlayLoop::PlayLoop(PlayWindow& window, engine::TrialRenderer& renderer, engine::
     : window_(window),
       renderer_(renderer),
       script_(script),
-      start_(start),
+      actors_(start, dt_s),
       dt_s_(dt_s),
       hold_s_(hold_s),
       clock_start_(Clock::now()) {}
 
 void PlayLoop::OnStep(const engine::TrialStep& step) {
-  steps_.push_back(step);
+  ++steps_;
   // The next step starts here: step i + 1 covers [(i + 1) dt, (i + 2) dt),
   // counted as the person counts it (KeyHuman::Step), to the millisecond
   // the key file keeps.
-  const double next_t = engine::KeyTime(static_cast<double>(steps_.size()) * dt_s_);
+  const double next_t = engine::KeyTime(static_cast<double>(steps_) * dt_s_);
   ShowStep(step, next_t);
   if (!TakeKeys(next_t) || window_.Closed()) throw engine::StopTrial();
 }
 
 void PlayLoop::ShowStep(const engine::TrialStep& step, double next_t) {
   const Clock::time_point begin = Clock::now();
-  const engine::Actors actors = engine::TrialActors(steps_, start_, dt_s_).back();
-  window_.Show(PlayFrame(renderer_, actors, Status(script_, next_t, step.visible)));
+  window_.Show(PlayFrame(renderer_, actors_.Next(step), Status(script_, next_t, step.visible)));
   frame_ms_.push_back(MsSince(begin));
 }
 
 bool PlayLoop::TakeKeys(double next_t) {
   const Clock::time_point deadline =
       clock_start_ + std::chrono::duration_cast<Clock::duration>(
-                         std::chrono::duration<double>(static_cast<double>(steps_.size()) * dt_s_));
+                         std::chrono::duration<double>(static_cast<double>(steps_) * dt_s_));
   if (Clock::now() > deadline) ++late_steps_;
   for (const int code : window_.KeysUntil(deadline)) {
     if (code == kEscapeCode) return false;
@@ -77,10 +75,10 @@ bool PlayLoop::TakeKeys(double next_t) {
 std::string PlayLoop::TimingLine() const {
   char line[160];
   std::snprintf(line, sizeof line,
-                "window frames: median %.1f ms, p95 %.1f ms to render and show; %d of %zu steps "
+                "window frames: median %.1f ms, p95 %.1f ms to render and show; %d of %d steps "
                 "behind real time",
                 engine::Median(frame_ms_), engine::Percentile(frame_ms_, 0.95), late_steps_,
-                steps_.size());
+                steps_);
   return line;
 }
 

@@ -12,6 +12,7 @@
 #include "app/play_window.h"
 #include "engine/common/pose2.h"
 #include "engine/humans/key_script.h"
+#include "engine/recording/trial_actors.h"
 #include "engine/recording/trial_renderer.h"
 #include "engine/sim/trial.h"
 
@@ -40,11 +41,11 @@ class PlayLoop {
   PlayWindow& window_;
   engine::TrialRenderer& renderer_;
   engine::KeyScript& script_;
-  engine::Pose2 start_;
+  engine::ActorsTrack actors_;
   double dt_s_;
   double hold_s_;
   std::chrono::steady_clock::time_point clock_start_;
-  std::vector<engine::TrialStep> steps_;  // so far: the actors' walk phase needs them all
+  int steps_ = 0;  // shown so far
   std::vector<double> frame_ms_;
   int late_steps_ = 0;
 };

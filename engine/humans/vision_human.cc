@@ -34,9 +34,8 @@ void VisionHuman::Step(const Pose2& uav, double dt) {
   since_look_s_ += dt;
   // A look is due once a period has passed (to a nanosecond: a step of
   // exactly the period looks every step).
-  if (!looked_ || since_look_s_ >= period - 1e-9) {
+  if (since_look_s_ >= period - 1e-9) {
     Look(uav);
-    looked_ = true;
     since_look_s_ = 0.0;
   }
   if (!percept_.seen) {

@@ -5,6 +5,8 @@
 // turning first toward the side where they last saw it.
 #pragma once
 
+#include <limits>
+
 #include "engine/humans/human.h"
 #include "engine/humans/uav_sight.h"
 #include "engine/world/world.h"
@@ -41,8 +43,7 @@ class VisionHuman : public Human {
   UavSight& sight_;
   Pose2 pose_;
   UavPercept percept_;
-  double since_look_s_ = 0.0;
-  bool looked_ = false;
+  double since_look_s_ = std::numeric_limits<double>::infinity();  // the first step looks
   double remaining_m_ = 0.0;  // how far the UAV is, as last seen, less what was walked since
   double scan_sign_ = 1.0;    // +1 turns left
 };

@@ -10,6 +10,20 @@
 
 namespace evacsim::engine {
 
+// The actors step by step, as a trial runs: the legs' phase goes on with
+// the distance walked since the last step.
+class ActorsTrack {
+ public:
+  // `start` is the person's pose before the first step.
+  ActorsTrack(const Pose2& start, double dt_s);
+  Actors Next(const TrialStep& step);
+
+ private:
+  Eigen::Vector2d last_;
+  double dt_s_;
+  double phase_ = 0.0;
+};
+
 // One per step, in order; `start` is the person's pose before the first.
 std::vector<Actors> TrialActors(const std::vector<TrialStep>& steps, const Pose2& start,
                                 double dt_s);
