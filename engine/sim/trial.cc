@@ -2,12 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <optional>
 #include <stdexcept>
 #include <string>
 
 #include "engine/common/check_parameter.h"
+#include "guidance/mapping/path_position.h"
 
 namespace evacsim::engine {
 
@@ -15,6 +18,7 @@ using guidance::unicycle::State;
 
 void TrialConfig::Validate() const {
   nmpc.Validate();
+  deadlock.Validate();
   human.Validate();
   CheckParameter("guidance.lookahead", lookahead_m, lookahead_m > 0.0);
   CheckParameter("guidance.viewpoint_margin", viewpoint_margin_m, viewpoint_margin_m >= 0.0);
@@ -134,6 +138,7 @@ TrialResult RunTrial(const World& world, const guidance::Route& route, const Tri
   int visible_steps = 0;
   std::vector<Eigen::Vector2d> path = {config.uav_start.head<2>()};
   path.insert(path.end(), route.waypoints.begin(), route.waypoints.end());
+  guidance::DeadlockWatch watch(config.deadlock);
   Eigen::Vector2d still_at = human.pose().position;  // where the human last settled
   double still_since = 0.0;
 
@@ -160,6 +165,9 @@ TrialResult RunTrial(const World& world, const guidance::Route& route, const Tri
     }
     input.viewpoint_reach = SightReach(world, last_seen.position, input.human_yaw,
                                        config.nmpc.viewpoint_distance, config.viewpoint_margin_m);
+    input.breaking_deadlock =
+        config.break_deadlocks && watch.Update(config.dt_s, last_seen.position, uav.head<2>());
+    if (input.breaking_deadlock && input.human_lost) input.rejoin_point = last_seen.position;
     follower.Update(uav.head<2>(), &input);
     const guidance::GuideCommand& cmd = guide.Step(input, config.dt_s);
     step.leg = follower.leg();
@@ -209,6 +217,7 @@ TrialResult RunTrial(const World& world, const guidance::Route& route, const Tri
   result.attention_rate =
       result.steps.empty() ? 0.0 : static_cast<double>(visible_steps) / result.steps.size();
   result.guide = guide.stats();
+  result.deadlock_breaks = watch.breaks();
   return result;
 }
 

@@ -16,6 +16,7 @@
 #include "engine/humans/human.h"
 #include "engine/sim/solver_kind.h"
 #include "engine/world/world.h"
+#include "guidance/nmpc/deadlock_watch.h"
 #include "guidance/nmpc/guide.h"
 #include "guidance/nmpc/route_follower.h"
 
@@ -35,6 +36,11 @@ struct TrialConfig {
   // keeps it there and the person, within 1 m of it, never walks. Off: the
   // paper's Eq. 1 throughout.
   bool viewpoint_ahead = true;
+  // Ours (guidance::DeadlockWatch): a guide and a person who have stood
+  // still together break the deadlock (NmpcInput::breaking_deadlock; a lost
+  // person is sought where they were last seen). Off: the paper's guide.
+  bool break_deadlocks = true;
+  guidance::DeadlockParams deadlock;
   double context_sum = 0.0;  // sum of P_context in range, when context_at is not set
   // The sum of P_context of the turning points within R of a UAV position
   // (guidance::OfflineMap::ContextSum), evaluated every step; unset: context_sum.
@@ -85,6 +91,7 @@ struct TrialResult {
   double tmt_s = 0.0;           // time until the human is within exit_radius (or the end)
   double attention_rate = 0.0;  // fraction of steps in which the human sees the UAV
   int collisions = 0;           // steps with the UAV centre outside free space
+  int deadlock_breaks = 0;      // deadlocks the guide set out to break (DeadlockWatch)
   guidance::GuideStats guide;
   std::vector<TrialStep> steps;
 };

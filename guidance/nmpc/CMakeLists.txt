@@ -1,6 +1,7 @@
 # The viewpoint NMPC: model, costs, transcription, the solver interface, the
 # receding-horizon guide and the route follower.
 evacsim_library(evacsim_guidance_nmpc guidance/nmpc
+  deadlock_watch.cc
   guide.cc
   nmpc_params.cc
   nmpc_problem.cc

@@ -18,20 +18,6 @@ const char* ToString(CommandSource source) {
 
 namespace {
 
-// NmpcProblem::ChooseSwitchStep, but for one case: when no knot of the
-// start reaches the next ellipse and the goal lies in it, within half the
-// horizon's flight at full speed, the last knot is held there. The warm start
-// of an agent pinned against its current ellipse's edge, with the goal and
-// the viewpoint just across in the next one, never enters the next ellipse,
-// so the switch step would never let it: it would hover there for good.
-int SwitchStep(const NmpcProblem& problem, const NmpcInput& input, const double* z_start) {
-  const int s = problem.ChooseSwitchStep(input.next, z_start);
-  if (s <= problem.steps() || !input.next.Contains(input.goal)) return s;
-  const NmpcParams& p = problem.params();
-  const double reach = 0.5 * p.bounds.v_max * p.horizon_s;
-  return (input.goal - input.initial.head<2>()).norm() <= reach ? problem.steps() : s;
-}
-
 // Where the agent would come to rest braking straight ahead at full
 // deceleration.
 Eigen::Vector2d RestPoint(const UnicycleBounds& b, const unicycle::State& w) {
@@ -43,8 +29,38 @@ Eigen::Vector2d RestPoint(const UnicycleBounds& b, const unicycle::State& w) {
 
 }  // namespace
 
+// NmpcProblem::ChooseSwitchStep, but for two cases. When no knot of the
+// start reaches the next ellipse and the goal lies in it, within half the
+// horizon's flight at full speed, the last knot is held there: the warm start
+// of an agent pinned against its current ellipse's edge, with the goal and
+// the viewpoint just across in the next one, never enters the next ellipse,
+// so the switch step would never let it. And while a deadlock is being
+// broken, a switch planned at knot s comes at s - 1 or sooner in the next
+// solve. Else it can be put off for good: the plan holds the knots before s
+// in the current ellipse, so it crosses exactly at s; the start, the plan
+// moved on by one period (0.1 s) of a knot's 0.125 s, has knot s - 1 short of
+// the crossing, and the next plan crosses at s again. The agent hovers at the
+// current ellipse's edge with a crossing always the same time ahead (the
+// Table I sweep's deadlocks, DESIGN.md "Breaking a deadlock").
+int Guide::SwitchStep(const NmpcInput& input) const {
+  int s = problem_.ChooseSwitchStep(input.next, start_.z.data());
+  const int n = problem_.steps();
+  const NmpcParams& p = problem_.params();
+  const double reach = 0.5 * p.bounds.v_max * p.horizon_s;
+  if (s > n && input.next.Contains(input.goal) &&
+      (input.goal - input.initial.head<2>()).norm() <= reach) {
+    s = n;
+  }
+  const NmpcInput& last = problem_.input();
+  const int last_s = problem_.switch_step();
+  const bool same_switch = has_plan_ && last_s <= n &&
+                           last.current.center == input.current.center &&
+                           last.next.center == input.next.center;
+  return input.breaking_deadlock && same_switch && s >= last_s ? std::max(1, last_s - 1) : s;
+}
+
 const NmpcInput& Guide::SetProblem(const NmpcInput& input) {
-  const int s = SwitchStep(problem_, input, start_.z.data());
+  const int s = SwitchStep(input);
   // At s = 1 only knot 0 and the first midpoint are held in the current
   // ellipse. Once the agent is inside the next one too, that first stretch
   // may still leave the current ellipse (the agent at its edge, flying on
@@ -84,6 +100,7 @@ const GuideCommand& Guide::Step(const NmpcInput& given, double since_last_s) {
     command_.status = SolveStatus::kInvalidInput;
   } else {
     command_.status = Solve(given, slot);
+    stats_.breaking_steps += given.breaking_deadlock ? 1 : 0;
   }
   ChooseSource(given, slot);
   command_.control = ControlAt(0.0);
@@ -146,8 +163,8 @@ void Guide::PrepareStart(const NmpcInput& input) {
     // Multipliers belong to one ellipse assignment and one viewpoint rule;
     // after a change of either, the shifted ones mislead more than help.
     const NmpcInput& last = problem_.input();
-    if (last.human_lost != input.human_lost || last.current.center != input.current.center ||
-        last.next.center != input.next.center) {
+    if (last.human_lost != input.human_lost || last.breaking_deadlock != input.breaking_deadlock ||
+        last.current.center != input.current.center || last.next.center != input.next.center) {
       start_.has_duals = false;
     }
   } else {

@@ -34,6 +34,7 @@ struct GuideStats {
   int brakes = 0;
   int invalid_inputs = 0;
   int regrown = 0;  // solves with the current ellipse grown to hold the agent and its stop (Step)
+  int breaking_steps = 0;  // periods solved with NmpcInput::breaking_deadlock
 };
 
 class Guide {
@@ -81,6 +82,7 @@ class Guide {
   // Sets the problem for `input` and start_ (the switch step and, at the
   // end of a switch, the next ellipse for both); returns the input posed.
   const NmpcInput& SetProblem(const NmpcInput& input);
+  int SwitchStep(const NmpcInput& input) const;
 
   // Levels in a grown ellipse (HoldingAgent): of the agent, and of where it
   // would stop braking straight ahead.

@@ -208,7 +208,7 @@ StageCostInput NmpcProblem::StageInput() const {
   in.context_sum = input_.context_sum;
   in.human = input_.human;
   in.personal_space = params_.personal_space;
-  in.personal_space_weight = params_.personal_space_weight;
+  in.personal_space_weight = input_.breaking_deadlock ? 0.0 : params_.personal_space_weight;
   return in;
 }
 

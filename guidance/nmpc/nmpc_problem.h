@@ -58,6 +58,12 @@ struct NmpcInput {
   // the agent stays pinned within the person's stop distance. Infinity: no
   // wall is known (the paper's Eq. 1 as written).
   double viewpoint_reach = std::numeric_limits<double>::infinity();
+  // Ours (DeadlockWatch, DESIGN.md "Breaking a deadlock"): the agent and the
+  // person have stood still together. The person's personal space is off, so
+  // that the agent may pass close by (it flies above head height; the
+  // personal space is a comfort term), and Guide brings a planned switch into
+  // the next ellipse forward by a knot a solve.
+  bool breaking_deadlock = false;
 };
 
 // X_h* (Eq. 1) at min(r, input.viewpoint_reach); the goal while the human is

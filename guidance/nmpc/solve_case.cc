@@ -35,13 +35,19 @@ void GetAll(std::istream& in, Matrix& m) {
   for (Eigen::Index i = 0; i < m.size(); ++i) Get(in, m.data()[i]);
 }
 
+// The input's booleans as one number (a case without the pass bit reads as
+// written before it existed).
+constexpr int kHumanLost = 1, kBreakingDeadlock = 2;
+int Flags(const NmpcInput& in) {
+  return (in.human_lost ? kHumanLost : 0) | (in.breaking_deadlock ? kBreakingDeadlock : 0);
+}
+
 }  // namespace
 
 void WriteSolveCase(std::ostream& out, const std::string& label, const NmpcProblem& problem,
                     const Iterate& start) {
   const NmpcInput& in = problem.input();
-  out << label << ' ' << problem.switch_step() << ' ' << int(in.human_lost) << ' '
-      << int(start.has_duals);
+  out << label << ' ' << problem.switch_step() << ' ' << Flags(in) << ' ' << int(start.has_duals);
   PutAll(out, in.initial);
   PutAll(out, in.human);
   Put(out, in.human_yaw);
@@ -64,10 +70,11 @@ std::vector<SolveCase> ReadSolveCases(std::istream& in, const NmpcParams& params
     if (line.empty() || line[0] == '#') continue;
     std::istringstream fields(line);
     SolveCase c;
-    int lost = 0, duals = 0;
-    fields >> c.label >> c.switch_step >> lost >> duals;
+    int flags = 0, duals = 0;
+    fields >> c.label >> c.switch_step >> flags >> duals;
     NmpcInput& x = c.input;
-    x.human_lost = lost != 0;
+    x.human_lost = (flags & kHumanLost) != 0;
+    x.breaking_deadlock = (flags & kBreakingDeadlock) != 0;
     GetAll(fields, x.initial);
     GetAll(fields, x.human);
     Get(fields, x.human_yaw);
