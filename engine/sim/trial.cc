@@ -2,15 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <limits>
 #include <optional>
 #include <stdexcept>
 #include <string>
 
 #include "engine/common/check_parameter.h"
-#include "guidance/mapping/path_position.h"
 
 namespace evacsim::engine {
 
