@@ -135,6 +135,8 @@ const Column kColumns[] = {
     {"solver_fallbacks",
      [](const TrialRow& r) { return std::to_string(r.summary.solver_fallbacks); },
      [](const Cell& c, TrialRow* r) { r->summary.solver_fallbacks = int(c.Integer()); }},
+    {"deadlock_breaks", [](const TrialRow& r) { return std::to_string(r.summary.deadlock_breaks); },
+     [](const Cell& c, TrialRow* r) { r->summary.deadlock_breaks = int(c.Integer()); }},
 };
 constexpr size_t kColumnCount = sizeof(kColumns) / sizeof(kColumns[0]);
 

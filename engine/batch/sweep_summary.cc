@@ -30,6 +30,7 @@ std::vector<std::pair<std::pair<std::string, GuidanceMethod>, std::vector<const 
 
 struct GroupStats {
   int trials = 0, reached = 0, stalled = 0, collisions = 0, fallbacks = 0, solver_fallbacks = 0;
+  int deadlock_breaks = 0;
   std::vector<double> attention, tmt, ratio, distance;
 };
 
@@ -41,6 +42,7 @@ GroupStats Stats(const std::vector<const TrialRow*>& rows) {
     g.collisions += r->summary.collisions;
     g.fallbacks += r->summary.fallbacks;
     g.solver_fallbacks += r->summary.solver_fallbacks;
+    g.deadlock_breaks += r->summary.deadlock_breaks;
     g.stalled += r->summary.stalled ? 1 : 0;
     if (r->summary.attention_rate) g.attention.push_back(*r->summary.attention_rate);
     if (!r->summary.reached) continue;
@@ -77,6 +79,7 @@ nlohmann::ordered_json SweepSummary(const std::vector<TrialRow>& rows) {
     j["collisions"] = g.collisions;
     j["fallbacks"] = g.fallbacks;
     j["solver_fallbacks"] = g.solver_fallbacks;
+    j["deadlock_breaks"] = g.deadlock_breaks;
     j["mean_exit_distance_m"] = Mean(g.distance);
     out.push_back(std::move(j));
   }

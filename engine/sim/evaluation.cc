@@ -69,6 +69,7 @@ TrialSummary Summarize(const TrialSetup& setup, const TrialResult& result) {
   s.brakes = result.guide.brakes;
   s.regrown = result.guide.regrown;
   s.solver_fallbacks = result.guide.solver_fallbacks;
+  s.deadlock_breaks = result.deadlock_breaks;
   return s;
 }
 
@@ -91,6 +92,7 @@ nlohmann::ordered_json ToJson(const TrialSummary& s) {
   j["brakes"] = s.brakes;
   j["regrown"] = s.regrown;
   j["solver_fallbacks"] = s.solver_fallbacks;
+  j["deadlock_breaks"] = s.deadlock_breaks;
   return j;
 }
 

@@ -41,6 +41,7 @@ struct TrialSummary {
   // Failed solves of the structured backend solved again by Ipopt (GuideStats);
   // always 0 with Ipopt alone.
   int solver_fallbacks = 0;
+  int deadlock_breaks = 0;  // TrialResult::deadlock_breaks
 };
 
 TrialSummary Summarize(const TrialSetup& setup, const TrialResult& result);

@@ -108,7 +108,7 @@ TEST(Cli, RunOnTheDefaultSceneWritesTrajectoryPictureAndSummary) {
               1e-9);
   EXPECT_GT(summary.at("tmt_ratio").get<double>(), (geodesic - 1.0) / geodesic);
   for (const char* key : {"tmt_s", "mpc_median_ms", "mpc_p95_ms", "solves", "fallbacks", "brakes",
-                          "regrown", "stalled", "solver_fallbacks"}) {
+                          "regrown", "stalled", "solver_fallbacks", "deadlock_breaks"}) {
     EXPECT_TRUE(summary.contains(key)) << key;
   }
   EXPECT_EQ(ReadText(out / "trajectory.png").substr(0, 8), "\x89PNG\r\n\x1a\n");
@@ -167,7 +167,7 @@ TEST(Cli, SolverFlagAndSceneKeyChooseTheBackend) {
     const std::string solver = summary.at("solver");
     EXPECT_THAT(o.err, HasSubstr("solver " + solver));
     EXPECT_THAT(o.out, HasSubstr("mpc (" + solver + "): "));
-    EXPECT_THAT(o.out, HasSubstr(" solver fallbacks)"));
+    EXPECT_THAT(o.out, HasSubstr(" solver fallbacks, 0 deadlock breaks)"));
     return summary;
   };
   const std::string plain = WriteShortScene(dir);

@@ -166,7 +166,7 @@ TEST(TrialsCli, WorkersAndMergedShardsGiveTheSingleRunsFiles) {
             "trial,scene,method,start,seed,human_x,human_y,human_yaw,uav_x,uav_y,uav_yaw,"
             "exit_distance_m,reached,tmt_s,attention_rate,collisions,geodesic_m,tmt_ratio,"
             "mpc_median_ms,mpc_p95_ms,steps,solves,fallbacks,brakes,regrown,stalled,solver,"
-            "solver_fallbacks");
+            "solver_fallbacks,deadlock_breaks");
   // Two workers: the same files but for the measured solve times.
   EXPECT_EQ(WithoutTiming(ReadText(b / "results.csv")), WithoutTiming(csv_a));
   EXPECT_EQ(ReadText(b / "summary.json"), ReadText(a / "summary.json"));
@@ -238,14 +238,18 @@ TEST(TrialsCli, SolverFlagOverridesTheScenesSolver) {
   const std::vector<std::string> header = Fields(lines[0]), row = Fields(lines[1]);
   ASSERT_EQ(row.size(), header.size());
   ASSERT_GE(header.size(), 2u);
-  EXPECT_EQ(header[header.size() - 2], "solver");
-  EXPECT_EQ(header.back(), "solver_fallbacks");
-  EXPECT_EQ(row[row.size() - 2], "structured");
-  EXPECT_THAT(row.back(), ::testing::MatchesRegex("[0-9]+"));  // a count
+  ASSERT_GE(header.size(), 3u);
+  EXPECT_EQ(header[header.size() - 3], "solver");
+  EXPECT_EQ(header[header.size() - 2], "solver_fallbacks");
+  EXPECT_EQ(header.back(), "deadlock_breaks");
+  EXPECT_EQ(row[row.size() - 3], "structured");
+  EXPECT_THAT(row[row.size() - 2], ::testing::MatchesRegex("[0-9]+"));  // counts
+  EXPECT_THAT(row.back(), ::testing::MatchesRegex("[0-9]+"));
   const nlohmann::json summary = nlohmann::json::parse(ReadText(out / "summary.json"));
   ASSERT_EQ(summary.size(), 1u);
   EXPECT_EQ(summary[0].at("solver"), "structured");
-  EXPECT_EQ(summary[0].at("solver_fallbacks"), std::stoi(row.back()));
+  EXPECT_EQ(summary[0].at("solver_fallbacks"), std::stoi(row[row.size() - 2]));
+  EXPECT_EQ(summary[0].at("deadlock_breaks"), std::stoi(row.back()));
   EXPECT_EQ(summary[0].at("success_rate"), 1.0);
 }
 
@@ -369,12 +373,12 @@ std::string TwoRowCsv() {
       "trial,scene,method,start,seed,human_x,human_y,human_yaw,uav_x,uav_y,uav_yaw,"
       "exit_distance_m,reached,tmt_s,attention_rate,collisions,geodesic_m,tmt_ratio,"
       "mpc_median_ms,mpc_p95_ms,steps,solves,fallbacks,brakes,regrown,stalled,solver,"
-      "solver_fallbacks\n";
+      "solver_fallbacks,deadlock_breaks\n";
   return header +
          "0,s.yaml,context,0,11,-5,1,0,-3.5,1,0,8,1,7.3,1,0,8.2,0.89,6.9,9.7,73,73,0,0,0,0,"
-         "structured,2\n"
+         "structured,2,1\n"
          "1,s.yaml,hand-off,0,11,-5,1,0,-3.5,1,0,8,1,9.5,,0,8.2,1.15,0,0,95,0,0,0,0,0,structured,"
-         "0\n";
+         "0,0\n";
 }
 
 TEST(TrialsCliBadInput, MergeOfAFolderWithoutResults) {
@@ -399,6 +403,8 @@ TEST(TrialsCliBadInput, MergeOfAFolderWithoutResults) {
   EXPECT_EQ(summary[0].at("solver"), "structured");
   EXPECT_EQ(summary[0].at("solver_fallbacks"), 2);
   EXPECT_EQ(summary[1].at("solver_fallbacks"), 0);
+  EXPECT_EQ(summary[0].at("deadlock_breaks"), 1);
+  EXPECT_EQ(summary[1].at("deadlock_breaks"), 0);
 }
 
 TEST(TrialsCliBadInput, MergeWithAMissingShard) {
@@ -435,7 +441,7 @@ TEST(TrialsCliBadInput, MergeOfAMalformedResultsCsv) {
   // A short row, and a file that is not a results.csv at all.
   WriteText(bad, TwoRowCsv() + "4,s.yaml,context,1\n");
   ExpectFailsCleanly("merge " + Quote(dir / "bad") + " --out " + Quote(dir / "m"), dir / "m",
-                     {bad.string() + ":4: ", "expected 28 fields, got 4"});
+                     {bad.string() + ":4: ", "expected 29 fields, got 4"});
   WriteText(bad, "t,x,y\n1,2,3\n");
   ExpectFailsCleanly("merge " + Quote(dir / "bad") + " --out " + Quote(dir / "m"), dir / "m",
                      {bad.string() + ":1: ", "not a results.csv"});

@@ -42,7 +42,10 @@ evacsim_test_labels(engine_tests
     WorldScenes.ScenesLoadAndRoute
     SceneMapWorldSharedData.DepotSceneRoutesOverTheOfflineMapWithContext
     RenderSight.AClosedLoopCampusRunWithTheVisionPersonReachesTheExit
+    DoorDeadlock.*
+    TableI/DeadlockRegression.*
   SLOW
+    TableI/DeadlockRegression.*
     RenderSight.AClosedLoopCampusRunWithTheVisionPersonReachesTheExit
     RenderDetector.OnGeneratedCampusViewsFindsTheUavWhereItShowsAndNothingElse
     TrialOnMap.MazeSceneGuidedRunReachesTheExitWithoutCollision

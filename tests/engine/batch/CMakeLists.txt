@@ -1,2 +1,3 @@
 target_sources(engine_tests PRIVATE
+  deadlock_regression_test.cc
   sweep_test.cc)

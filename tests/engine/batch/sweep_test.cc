@@ -535,10 +535,10 @@ TEST(ResultsCsv, HasTheHeaderAndEmptyFieldsForWhatIsNotThere) {
             "trial,scene,method,start,seed,human_x,human_y,human_yaw,uav_x,uav_y,uav_yaw,"
             "exit_distance_m,reached,tmt_s,attention_rate,collisions,geodesic_m,tmt_ratio,"
             "mpc_median_ms,mpc_p95_ms,steps,solves,fallbacks,brakes,regrown,stalled,solver,"
-            "solver_fallbacks");
+            "solver_fallbacks,deadlock_breaks");
   EXPECT_THAT(first, StartsWith("0,scenes/simple.yaml,context,0,9223372036854775807,0.1,"));
-  EXPECT_THAT(first, EndsWith(",1404,1404,1,3,5,0,structured,4"));
-  EXPECT_THAT(failed, EndsWith(",5,1,ipopt,0"));
+  EXPECT_THAT(first, EndsWith(",1404,1404,1,3,5,0,structured,4,0"));
+  EXPECT_THAT(failed, EndsWith(",5,1,ipopt,0,0"));
   EXPECT_THAT(handoff, HasSubstr(",hand-off,"));
   EXPECT_THAT(handoff, HasSubstr(",140.39999999999998,,2,61.7,"));     // no attention
   EXPECT_THAT(failed, HasSubstr(",0,140.39999999999998,0,2,,,6.3,"));  // no geodesic, no ratio
@@ -578,9 +578,9 @@ TEST(ResultsCsv, MalformedInputNamesTheFileAndLine) {
               StartsWith("shard/results.csv:1: not a results.csv"));
   // Line 3 (the second row) broken in turn.
   std::string short_row = lines[1].substr(0, lines[1].rfind(','));
-  EXPECT_EQ(ParseError(with_line3(short_row)), "shard/results.csv:3: expected 28 fields, got 27");
+  EXPECT_EQ(ParseError(with_line3(short_row)), "shard/results.csv:3: expected 29 fields, got 28");
   EXPECT_EQ(ParseError(with_line3(lines[1] + ",1")),
-            "shard/results.csv:3: expected 28 fields, got 29");
+            "shard/results.csv:3: expected 29 fields, got 30");
   std::string bad_number = lines[1];
   bad_number.replace(bad_number.find(",0.1,"), 5, ",0.1x,");
   EXPECT_EQ(ParseError(with_line3(bad_number)),
@@ -601,7 +601,7 @@ TEST(ResultsCsv, MalformedInputNamesTheFileAndLine) {
   std::string bad_count = lines[1];
   bad_count.replace(bad_count.rfind(',') + 1, std::string::npos, "x");
   EXPECT_EQ(ParseError(with_line3(bad_count)),
-            "shard/results.csv:3: column solver_fallbacks: not an integer ('x')");
+            "shard/results.csv:3: column deadlock_breaks: not an integer ('x')");
   // A results.csv from before the solver columns is refused, not misread.
   std::string old_header = header;
   old_header.replace(old_header.find(",solver,solver_fallbacks"), 24, "");
