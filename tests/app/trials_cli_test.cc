@@ -20,6 +20,7 @@
 #include "engine/sim/solver_kind.h"
 #include "guidance/mapping/occupancy_grid.h"
 #include "tests/app/run_evacsim.h"
+#include "tests/grid_boxes.h"
 
 namespace {
 
@@ -455,12 +456,7 @@ void WriteRoomMap(const fs::path& yaml) {
   using evacsim::guidance::OccupancyGrid;
   OccupancyGrid g(120, 80, 0.1, Eigen::Vector2d::Zero(), OccupancyGrid::kFree);
   const auto fill = [&](double x0, double y0, double x1, double y1, std::uint8_t v) {
-    for (int y = 0; y < g.height; ++y) {
-      for (int x = 0; x < g.width; ++x) {
-        const Eigen::Vector2d c = g.CellCenter(x, y);
-        if (c.x() >= x0 && c.x() < x1 && c.y() >= y0 && c.y() < y1) g.at(x, y) = v;
-      }
-    }
+    evacsim::testing::FillBox(g, x0, y0, x1, y1, v);
   };
   fill(0.0, 0.0, 12.0, 8.0, OccupancyGrid::kOccupied);
   fill(0.2, 0.2, 11.8, 7.8, OccupancyGrid::kFree);

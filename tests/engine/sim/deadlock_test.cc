@@ -15,6 +15,7 @@
 #include "engine/sim/trial.h"
 #include "engine/sim/trial_setup.h"
 #include "guidance/mapping/occupancy_grid.h"
+#include "tests/grid_boxes.h"
 #include "tests/temp_dir.h"
 
 namespace evacsim::engine {
@@ -28,12 +29,7 @@ using testing::TempDir;
 void WriteDoorMap(const std::string& yaml) {
   OccupancyGrid g(126, 56, 0.1, Eigen::Vector2d::Zero(), OccupancyGrid::kOccupied);
   const auto fill = [&](double x0, double y0, double x1, double y1, std::uint8_t v) {
-    for (int y = 0; y < g.height; ++y) {
-      for (int x = 0; x < g.width; ++x) {
-        const Eigen::Vector2d c = g.CellCenter(x, y);
-        if (c.x() >= x0 && c.x() < x1 && c.y() >= y0 && c.y() < y1) g.at(x, y) = v;
-      }
-    }
+    evacsim::testing::FillBox(g, x0, y0, x1, y1, v);
   };
   fill(0.3, 0.3, 12.3, 5.3, OccupancyGrid::kFree);
   fill(6.0, 0.3, 6.3, 1.9, OccupancyGrid::kOccupied);
