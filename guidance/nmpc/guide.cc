@@ -100,7 +100,6 @@ const GuideCommand& Guide::Step(const NmpcInput& given, double since_last_s) {
     command_.status = SolveStatus::kInvalidInput;
   } else {
     command_.status = Solve(given, slot);
-    stats_.breaking_steps += given.breaking_deadlock ? 1 : 0;
   }
   ChooseSource(given, slot);
   command_.control = ControlAt(0.0);

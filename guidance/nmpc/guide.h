@@ -34,7 +34,6 @@ struct GuideStats {
   int brakes = 0;
   int invalid_inputs = 0;
   int regrown = 0;  // solves with the current ellipse grown to hold the agent and its stop (Step)
-  int breaking_steps = 0;  // periods solved with NmpcInput::breaking_deadlock
 };
 
 class Guide {
