@@ -42,7 +42,7 @@ Eigen::Vector2d RestPoint(const UnicycleBounds& b, const unicycle::State& w) {
 // the crossing, and the next plan crosses at s again. The agent hovers at the
 // current ellipse's edge with a crossing always the same time ahead (the
 // Table I sweep's deadlocks, DESIGN.md "Breaking a deadlock").
-int Guide::SwitchStep(const NmpcInput& input) const {
+int Guide::SwitchStep(const NmpcInput& input, bool bring_forward) const {
   int s = problem_.ChooseSwitchStep(input.next, start_.z.data());
   const int n = problem_.steps();
   const NmpcParams& p = problem_.params();
@@ -56,11 +56,12 @@ int Guide::SwitchStep(const NmpcInput& input) const {
   const bool same_switch = has_plan_ && last_s <= n &&
                            last.current.center == input.current.center &&
                            last.next.center == input.next.center;
-  return input.breaking_deadlock && same_switch && s >= last_s ? std::max(1, last_s - 1) : s;
+  const bool forward = bring_forward && input.breaking_deadlock && same_switch;
+  return forward && s >= last_s ? std::max(1, last_s - 1) : s;
 }
 
-const NmpcInput& Guide::SetProblem(const NmpcInput& input) {
-  const int s = SwitchStep(input);
+const NmpcInput& Guide::SetProblem(const NmpcInput& input, bool bring_forward) {
+  const int s = SwitchStep(input, bring_forward);
   // At s = 1 only knot 0 and the first midpoint are held in the current
   // ellipse. Once the agent is inside the next one too, that first stretch
   // may still leave the current ellipse (the agent at its edge, flying on
@@ -126,7 +127,7 @@ SolveStatus Guide::Solve(const NmpcInput& given, int slot) {
     // benchmark"). It is left to the fallback backend when there is one:
     // the primary failed here.
     ColdStart(problem_, posed.initial, &start_);
-    SetProblem(posed);
+    SetProblem(posed, false);  // this period's switch was brought forward once already
     SolveAgain(fallback_ ? *fallback_ : *solver_, &result);
     ++stats_.cold_retries;
   }

@@ -80,8 +80,9 @@ class Guide {
   void Brake(const unicycle::State& state);
   // Sets the problem for `input` and start_ (the switch step and, at the
   // end of a switch, the next ellipse for both); returns the input posed.
-  const NmpcInput& SetProblem(const NmpcInput& input);
-  int SwitchStep(const NmpcInput& input) const;
+  // bring_forward: a deadlock break may bring the switch forward (SwitchStep).
+  const NmpcInput& SetProblem(const NmpcInput& input, bool bring_forward = true);
+  int SwitchStep(const NmpcInput& input, bool bring_forward) const;
 
   // Levels in a grown ellipse (HoldingAgent): of the agent, and of where it
   // would stop braking straight ahead.
