@@ -35,8 +35,8 @@ void GetAll(std::istream& in, Matrix& m) {
   for (Eigen::Index i = 0; i < m.size(); ++i) Get(in, m.data()[i]);
 }
 
-// The input's booleans as one number (a case without the pass bit reads as
-// written before it existed).
+// The input's booleans as one number: bit 1 human_lost, bit 2
+// breaking_deadlock (a case recorded before that bit existed reads the same).
 constexpr int kHumanLost = 1, kBreakingDeadlock = 2;
 int Flags(const NmpcInput& in) {
   return (in.human_lost ? kHumanLost : 0) | (in.breaking_deadlock ? kBreakingDeadlock : 0);
