@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "guidance/solvers/slack_residuals.h"
+
 namespace evacsim::guidance {
 namespace {
 
@@ -55,8 +57,7 @@ FeasibilityRestoration::FeasibilityRestoration(const NmpcProblem& problem, Stage
 
 double FeasibilityRestoration::Merit(const VectorXd& z, const VectorXd& s, const VectorXd& g,
                                      bool derivatives) {
-  r_.head(m_eq_) = g.head(m_eq_);
-  r_.tail(m_in_) = g.tail(m_in_) + s - VectorXd::Ones(m_in_);
+  SlackResiduals(g, s, m_eq_, &r_);
   double f = 0.5 * zeta_ * d_ref_.dot((z - z_ref_).cwiseAbs2());
   for (int i = 0; i < m_; ++i) {
     double p, n;
@@ -129,8 +130,7 @@ RestorationOutcome FeasibilityRestoration::Restore(double mu, int max_iter, cons
   z_ref_ = *z;
   d_ref_ = z->cwiseAbs().cwiseInverse().cwiseMin(1.0).cwiseAbs2();
   problem_.Constraints(z->data(), g_.data());
-  r_.head(m_eq_) = g_.head(m_eq_);
-  r_.tail(m_in_) = g_.tail(m_in_) + *s - VectorXd::Ones(m_in_);
+  SlackResiduals(g_, *s, m_eq_, &r_);
   mu_ = std::max(mu, r_.lpNorm<Eigen::Infinity>());
   zeta_ = std::sqrt(mu_);
   last_delta_w_ = 0.0;

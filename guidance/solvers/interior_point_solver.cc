@@ -25,6 +25,7 @@
 #include "guidance/nmpc/nmpc_solver.h"
 #include "guidance/nmpc/warm_start.h"
 #include "guidance/solvers/feasibility_restoration.h"
+#include "guidance/solvers/slack_residuals.h"
 #include "guidance/solvers/stage_kkt.h"
 
 namespace evacsim::guidance {
@@ -127,9 +128,6 @@ class InteriorPointSolver : public NmpcSolver {
   void DualSteps(double mu, double tau, double* alpha_primal, double* alpha_dual);
   // phi, the barrier objective at (z, s).
   double Phi(const VectorXd& z, const VectorXd& s, double mu) const;
-  // The constraint residuals at (z, s) with constraint values g: g_E, and
-  // g_I + s - 1; theta is their l1 norm.
-  void Residuals(const VectorXd& g, const VectorXd& s, VectorXd* c) const;
   void LeastSquaresMultipliers();
   double Slope(double mu) const;
   double MinStepSize(const LineSearchBase& base) const;
@@ -390,11 +388,6 @@ void InteriorPointSolver::DualSteps(double mu, double tau, double* alpha_primal,
   *alpha_dual = alpha_d;
 }
 
-void InteriorPointSolver::Residuals(const VectorXd& g, const VectorXd& s, VectorXd* c) const {
-  c->head(m_eq_) = g.head(m_eq_);
-  c->tail(m_in_) = g.tail(m_in_) + s - VectorXd::Ones(m_in_);
-}
-
 double InteriorPointSolver::Phi(const VectorXd& z, const VectorXd& s, double mu) const {
   double phi = prepared_for_->Objective(z.data());
   for (int j : lower_) phi -= mu * std::log(BarrierGap(j, z.data(), false));
@@ -433,7 +426,7 @@ SolveStatus InteriorPointSolver::Run(const NmpcProblem& problem, const Iterate& 
 
     if (!hess_.allFinite()) return SolveStatus::kNumericalFailure;
     if (!FactorWithInertiaControl(mu)) return failed;
-    Residuals(g_, s_, &c_);
+    SlackResiduals(g_, s_, m_eq_, &c_);
     ComputeStep(mu, c_);
     if (!step_.allFinite()) return failed;
     const double tau = std::max(kTauMin, 1.0 - mu);
@@ -458,7 +451,7 @@ SolveStatus InteriorPointSolver::Run(const NmpcProblem& problem, const Iterate& 
 // The filter's envelope (Ipopt's theta_max and theta_min), from the
 // constraint violation at the start.
 void InteriorPointSolver::StartFilter(double mu) {
-  Residuals(g_, s_, &c_);
+  SlackResiduals(g_, s_, m_eq_, &c_);
   const double theta0 = c_.lpNorm<1>();
   theta_max_ = 1e4 * std::max(1.0, theta0);
   theta_min_ = 1e-4 * std::max(1.0, theta0);
@@ -541,7 +534,7 @@ SolveStatus InteriorPointSolver::Restore(const NmpcProblem& problem, double mu, 
   const double theta_r = c_.lpNorm<1>();
   filter_.emplace_back((1.0 - kGammaTheta) * theta_r, phi - kGammaPhi * theta_r);
   const auto accepts = [&](const VectorXd& z, const VectorXd& s, const VectorXd& g) {
-    Residuals(g, s, &c_trial_);
+    SlackResiduals(g, s, m_eq_, &c_trial_);
     const double theta = c_trial_.lpNorm<1>();
     return theta <= kRestoredTheta * theta_r && FilterAccepts(theta, Phi(z, s, mu));
   };
@@ -566,7 +559,7 @@ std::pair<double, double> InteriorPointSolver::TryPoint(const NmpcProblem& probl
   z_trial_ = z_ + a * step_.head(n_);
   s_trial_ = s_ + a * ds_;
   problem.Constraints(z_trial_.data(), g_trial_.data());
-  Residuals(g_trial_, s_trial_, &c_trial_);
+  SlackResiduals(g_trial_, s_trial_, m_eq_, &c_trial_);
   return std::pair{c_trial_.lpNorm<1>(), Phi(z_trial_, s_trial_, mu)};
 }
 
