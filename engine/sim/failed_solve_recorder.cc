@@ -1,6 +1,8 @@
 #include "engine/sim/failed_solve_recorder.h"
 
-#include <fstream>
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <mutex>
 #include <sstream>
 #include <utility>
@@ -11,6 +13,16 @@ namespace evacsim::engine {
 namespace {
 
 std::mutex file_mutex;  // one file for every trial of the process
+
+// The line in one write(2) to a file opened O_APPEND: the sweep's worker
+// processes append to the same file, and a line (tens of kilobytes) written
+// through a stream buffer goes out in pieces that interleave with theirs.
+void AppendLine(const std::string& path, const std::string& line) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) return;  // a diagnostic aid: the solve goes on unrecorded
+  [[maybe_unused]] const ssize_t written = ::write(fd, line.data(), line.size());
+  ::close(fd);
+}
 
 class FailedSolveRecorder : public guidance::NmpcSolver {
  public:
@@ -28,7 +40,7 @@ class FailedSolveRecorder : public guidance::NmpcSolver {
         std::string(guidance::ToString(result->status)) + "/" + std::to_string(result->iterations),
         problem, start);
     const std::lock_guard<std::mutex> lock(file_mutex);
-    std::ofstream(path_, std::ios::app) << line.str();
+    AppendLine(path_, line.str());
   }
 
  private:

@@ -15,7 +15,8 @@ namespace evacsim::engine {
 inline constexpr const char* kRecordFailedSolvesVariable = "EVACSIM_RECORD_FAILED_SOLVES";
 
 // Wraps `inner`; each unusable solve appends "<status>/<iterations>" and its
-// case to `path` (one line, under a lock: trials may run in threads).
+// case to `path`, one line in one write, so that a sweep's worker processes
+// (and threads, under a lock) can share the file.
 std::unique_ptr<guidance::NmpcSolver> RecordFailedSolves(
     std::unique_ptr<guidance::NmpcSolver> inner, std::string path);
 
