@@ -6,6 +6,7 @@
 #include <cmath>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "guidance/nmpc/nmpc_problem.h"
 #include "guidance/nmpc/solve_case.h"
@@ -47,6 +48,14 @@ class RecordedFailuresTest : public testing::Test {
     a.Resize(problem);
     b.Resize(problem);
   }
+  // The indices of the cases recorded with `label`.
+  std::vector<size_t> Labelled(const std::string& label) const {
+    std::vector<size_t> out;
+    for (size_t i = 0; i < cases.size(); ++i) {
+      if (cases[i].label == label) out.push_back(i);
+    }
+    return out;
+  }
   NmpcProblem problem;
   std::vector<SolveCase> cases;
   std::unique_ptr<NmpcSolver> ours, ipopt = test_support::MakeTestSolver();
@@ -56,11 +65,9 @@ class RecordedFailuresTest : public testing::Test {
 // Warm starts whose first line search failed, where Ipopt enters its
 // restoration phase: ours now does too, and ends where Ipopt ends.
 TEST_F(RecordedFailuresTest, LineSearchFailuresEndInIpoptsStatusAndPlan) {
-  int seen = 0;
-  for (size_t i = 0; i < cases.size(); ++i) {
+  const std::vector<size_t> line_search = Labelled("numerical_failure/0");
+  for (const size_t i : line_search) {
     const SolveCase& c = cases[i];
-    if (c.label != "numerical_failure/0") continue;
-    ++seen;
     problem.SetInput(c.input, c.switch_step);
     ipopt->Solve(problem, c.start, &a);
     ours->Solve(problem, c.start, &b);
@@ -68,19 +75,17 @@ TEST_F(RecordedFailuresTest, LineSearchFailuresEndInIpoptsStatusAndPlan) {
     EXPECT_EQ(b.status, a.status) << what;
     if (IsUsable(a.status) && IsUsable(b.status)) ExpectSamePlan(a, b, what);
   }
-  EXPECT_GE(seen, 3);
+  EXPECT_GE(line_search.size(), 3u);
 }
 
 // Warm starts that hit the iteration cap, Ipopt's as well as ours: ours now
 // goes on from a cold start and ends at Ipopt's cold plan.
 TEST_F(RecordedFailuresTest, CappedWarmStartsEndAtIpoptsColdPlan) {
-  int seen = 0;
   Iterate cold;
   cold.Resize(problem);
-  for (size_t i = 0; i < cases.size(); ++i) {
+  const std::vector<size_t> capped = Labelled("max_iterations/60");
+  for (const size_t i : capped) {
     const SolveCase& c = cases[i];
-    if (c.label != "max_iterations/60") continue;
-    ++seen;
     problem.SetInput(c.input, c.switch_step);
     ipopt->Solve(problem, c.start, &a);
     EXPECT_EQ(a.status, SolveStatus::kMaxIterations) << Describe(i, c, a, b);
@@ -92,7 +97,7 @@ TEST_F(RecordedFailuresTest, CappedWarmStartsEndAtIpoptsColdPlan) {
     EXPECT_TRUE(IsUsable(b.status)) << what;
     ExpectSamePlan(a, b, what);
   }
-  EXPECT_GE(seen, 3);
+  EXPECT_GE(capped.size(), 3u);
 }
 
 }  // namespace
