@@ -71,10 +71,10 @@ inline void PrintTrialLines(const engine::Scene& scene, const engine::TrialResul
               Percent(summary.attention_rate).c_str(), result.collisions);
   std::printf(
       "mpc (%s): median %.2f ms, p95 %.2f ms (%d solves, %d fallbacks, %d brakes, %d regrown, "
-      "%d solver fallbacks, %d deadlock breaks)\n",
+      "%d held, %d relaxed, %d solver fallbacks, %d deadlock breaks)\n",
       engine::ToString(scene.guidance.solver), summary.mpc_median_ms, summary.mpc_p95_ms,
-      summary.solves, summary.fallbacks, summary.brakes, summary.regrown, summary.solver_fallbacks,
-      summary.deadlock_breaks);
+      summary.solves, summary.fallbacks, summary.brakes, summary.regrown, summary.held_pairs,
+      summary.relaxed, summary.solver_fallbacks, summary.deadlock_breaks);
 }
 
 }  // namespace evacsim::app

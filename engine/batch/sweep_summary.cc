@@ -30,7 +30,7 @@ std::vector<std::pair<std::pair<std::string, GuidanceMethod>, std::vector<const 
 
 struct GroupStats {
   int trials = 0, reached = 0, stalled = 0, collisions = 0, fallbacks = 0, solver_fallbacks = 0;
-  int deadlock_breaks = 0;
+  int held_pairs = 0, relaxed = 0, forward_out_of_reach = 0, deadlock_breaks = 0;
   std::vector<double> attention, tmt, ratio, distance;
 };
 
@@ -41,6 +41,9 @@ GroupStats Stats(const std::vector<const TrialRow*>& rows) {
     g.distance.push_back(r->exit_distance_m);
     g.collisions += r->summary.collisions;
     g.fallbacks += r->summary.fallbacks;
+    g.held_pairs += r->summary.held_pairs;
+    g.relaxed += r->summary.relaxed;
+    g.forward_out_of_reach += r->summary.forward_out_of_reach;
     g.solver_fallbacks += r->summary.solver_fallbacks;
     g.deadlock_breaks += r->summary.deadlock_breaks;
     g.stalled += r->summary.stalled ? 1 : 0;
@@ -78,6 +81,9 @@ nlohmann::ordered_json SweepSummary(const std::vector<TrialRow>& rows) {
     j["tmt_ratio"] = MeanMedian(g.ratio);
     j["collisions"] = g.collisions;
     j["fallbacks"] = g.fallbacks;
+    j["held_pairs"] = g.held_pairs;
+    j["relaxed"] = g.relaxed;
+    j["forward_out_of_reach"] = g.forward_out_of_reach;
     j["solver_fallbacks"] = g.solver_fallbacks;
     j["deadlock_breaks"] = g.deadlock_breaks;
     j["mean_exit_distance_m"] = Mean(g.distance);

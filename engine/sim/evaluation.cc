@@ -68,6 +68,9 @@ TrialSummary Summarize(const TrialSetup& setup, const TrialResult& result) {
   s.fallbacks = result.guide.fallbacks;
   s.brakes = result.guide.brakes;
   s.regrown = result.guide.regrown;
+  s.held_pairs = result.guide.held_pairs;
+  s.relaxed = result.guide.relaxed;
+  s.forward_out_of_reach = result.guide.forward_out_of_reach;
   s.solver_fallbacks = result.guide.solver_fallbacks;
   s.deadlock_breaks = result.deadlock_breaks;
   return s;
@@ -91,6 +94,9 @@ nlohmann::ordered_json ToJson(const TrialSummary& s) {
   j["fallbacks"] = s.fallbacks;
   j["brakes"] = s.brakes;
   j["regrown"] = s.regrown;
+  j["held_pairs"] = s.held_pairs;
+  j["relaxed"] = s.relaxed;
+  j["forward_out_of_reach"] = s.forward_out_of_reach;
   j["solver_fallbacks"] = s.solver_fallbacks;
   j["deadlock_breaks"] = s.deadlock_breaks;
   return j;

@@ -37,7 +37,10 @@ struct TrialSummary {
   double mpc_median_ms = 0.0;
   double mpc_p95_ms = 0.0;
   int steps = 0, solves = 0, fallbacks = 0, brakes = 0;
-  int regrown = 0;  // solves with the current ellipse grown to hold the UAV (GuideStats)
+  int regrown = 0;     // solves with the current ellipse grown to hold the UAV (GuideStats)
+  int held_pairs = 0;  // solves on the last solved pair of ellipses (GuideStats)
+  int relaxed = 0;     // failed solves solved on a relaxed problem (GuideStats)
+  int forward_out_of_reach = 0;  // a break's crossings brought forward out of reach (GuideStats)
   // Failed solves of the structured backend solved again by Ipopt (GuideStats);
   // always 0 with Ipopt alone.
   int solver_fallbacks = 0;

@@ -42,7 +42,7 @@ Eigen::Vector2d RestPoint(const UnicycleBounds& b, const unicycle::State& w) {
 // the crossing, and the next plan crosses at s again. The agent hovers at the
 // current ellipse's edge with a crossing always the same time ahead (the
 // Table I sweep's deadlocks, DESIGN.md "Breaking a deadlock").
-int Guide::SwitchStep(const NmpcInput& input, bool bring_forward) const {
+int Guide::SwitchStep(const NmpcInput& input, bool bring_forward, bool* brought_forward) const {
   int s = problem_.ChooseSwitchStep(input.next, start_.z.data());
   const int n = problem_.steps();
   const NmpcParams& p = problem_.params();
@@ -56,12 +56,13 @@ int Guide::SwitchStep(const NmpcInput& input, bool bring_forward) const {
   const bool same_switch = has_plan_ && last_s <= n &&
                            last.current.center == input.current.center &&
                            last.next.center == input.next.center;
-  const bool forward = bring_forward && input.breaking_deadlock && same_switch;
-  return forward && s >= last_s ? std::max(1, last_s - 1) : s;
+  const bool forward = bring_forward && input.breaking_deadlock && same_switch && s >= last_s;
+  if (brought_forward) *brought_forward = forward;
+  return forward ? std::max(1, last_s - 1) : s;
 }
 
 const NmpcInput& Guide::SetProblem(const NmpcInput& input, bool bring_forward) {
-  const int s = SwitchStep(input, bring_forward);
+  const int s = SwitchStep(input, bring_forward, &brought_forward_);
   // At s = 1 only knot 0 and the first midpoint are held in the current
   // ellipse. Once the agent is inside the next one too, that first stretch
   // may still leave the current ellipse (the agent at its edge, flying on
@@ -87,6 +88,7 @@ Guide::Guide(const NmpcParams& params, std::unique_ptr<NmpcSolver> solver,
 
 void Guide::Reset() {
   has_plan_ = false;
+  has_solved_ = false;
   plan_age_s_ = 0.0;
   stats_ = {};
   command_ = {};
@@ -114,13 +116,37 @@ SolveStatus Guide::Solve(const NmpcInput& given, int slot) {
   SolveResult& result = results_[slot];
   solver_->Solve(problem_, start_, &result);
   ++stats_.solves;
-  if (!IsUsable(result.status) && fallback_) {
+  if (!IsUsable(result.status)) Recover(posed, &result);
+  if (IsUsable(result.status)) {
+    solved_ = problem_.input();
+    solved_grown_ = grown_;
+    has_solved_ = true;
+  }
+  last_ = slot;
+  return result.status;
+}
+
+// The steps after a failed solve of `posed`, in order, until one solves.
+void Guide::Recover(const NmpcInput& posed, SolveResult* result) {
+  if (brought_forward_ && has_plan_) {
+    // A deadlock break asked for the crossing a knot sooner than the agent
+    // can reach it. The plan in hand crosses in real time, a period sooner
+    // each period, where a plan solved again at the later knot would put
+    // the crossing off once more (SwitchStep): it is flown on.
+    ++stats_.forward_out_of_reach;
+    return;
+  }
+  if (Relax(posed, result)) {
+    ++stats_.relaxed;
+    return;
+  }
+  if (fallback_) {
     // The same problem from the same start: what the primary could not
     // solve, not an easier problem, so that the count is of its failures.
-    SolveAgain(*fallback_, &result);
+    SolveAgain(*fallback_, result);
     ++stats_.solver_fallbacks;
   }
-  if (!IsUsable(result.status) && start_.has_duals) {
+  if (!IsUsable(result->status) && start_.has_duals) {
     // A safety net: a warm start far from the new solution (the person
     // turned, sight was regained) can stall the solver where a cold start
     // converges. It fires rarely (README, "The NMPC solvers and their
@@ -128,11 +154,45 @@ SolveStatus Guide::Solve(const NmpcInput& given, int slot) {
     // the primary failed here.
     ColdStart(problem_, posed.initial, &start_);
     SetProblem(posed, false);  // this period's switch was brought forward once already
-    SolveAgain(fallback_ ? *fallback_ : *solver_, &result);
+    SolveAgain(fallback_ ? *fallback_ : *solver_, result);
     ++stats_.cold_retries;
   }
-  last_ = slot;
-  return result.status;
+}
+
+// Nearly every problem the primary fails has no solution: Ipopt finds the
+// same ones locally infeasible (DESIGN.md "Problems with no plan"). A
+// crossing is posed that the agent cannot reach by its knot, or the pair of
+// ellipses has just changed (sight lost, the route turned back) under an
+// agent too fast to stop in the new current one. Both ellipses of a pair
+// are free space, so a later crossing, and the last pair solved, ask less of
+// the agent and stay as safe. On failure the problem is `posed` again, for
+// the fallback solver.
+bool Guide::Relax(const NmpcInput& posed, SolveResult* result) {
+  const int n = problem_.steps();
+  const int s = problem_.switch_step();
+  for (int later = 1; s + later <= n; later *= 2) {
+    if (SolveWithSwitch(posed, s + later, result)) return true;
+  }
+  if (has_solved_ && (solved_.current.center != posed.current.center ||
+                      solved_.next.center != posed.next.center)) {
+    NmpcInput last_pair = posed;
+    last_pair.current = solved_.current;
+    last_pair.next = solved_.next;
+    int last_s = problem_.ChooseSwitchStep(last_pair.next, start_.z.data());
+    if (last_s == 1 && last_pair.next.Level(posed.initial.head<2>()) < 1.0) {
+      last_pair.current = last_pair.next;  // as SetProblem: the switch is complete
+      last_s = n + 1;
+    }
+    if (SolveWithSwitch(last_pair, last_s, result)) return true;
+  }
+  problem_.SetInput(posed, s);
+  return false;
+}
+
+bool Guide::SolveWithSwitch(const NmpcInput& input, int switch_step, SolveResult* result) {
+  problem_.SetInput(input, switch_step);
+  SolveAgain(*solver_, result);
+  return IsUsable(result->status);
 }
 
 // An agent outside its current ellipse (it flew a fallback plan across an
@@ -145,11 +205,26 @@ SolveStatus Guide::Solve(const NmpcInput& given, int slot) {
 // given, which leads the agent back into the map's free space. An agent
 // inside is never grown for: the switch step lets it fly on into the next
 // ellipse, and a grown ellipse reaches past the map's free space, where a
-// plan in it can fly into walls.
+// plan in it can fly into walls. For the same reason an agent that a new
+// pair of ellipses does not hold (the route stepped back to an ellipse it
+// was flying out of), but an ellipse of the last pair solved does, is held
+// in that one, with the new current ellipse as the next.
 const NmpcInput& Guide::HoldingAgent(const NmpcInput& given) {
-  const double level = given.current.Level(given.initial.head<2>());
-  const bool regrow = level > 1.0;
-  if (!regrow) return given;
+  const Eigen::Vector2d agent = given.initial.head<2>();
+  const double level = given.current.Level(agent);
+  grown_ = false;
+  if (level <= 1.0) return given;
+  const bool new_pair =
+      solved_.current.center != given.current.center || solved_.next.center != given.next.center;
+  if (has_solved_ && !solved_grown_ && new_pair &&
+      (solved_.current.Contains(agent) || solved_.next.Contains(agent))) {
+    adjusted_ = given;
+    adjusted_.current = solved_.current.Contains(agent) ? solved_.current : solved_.next;
+    adjusted_.next = given.current;
+    ++stats_.held_pairs;
+    return adjusted_;
+  }
+  grown_ = true;
   const double rest = given.current.Level(RestPoint(problem_.params().bounds, given.initial));
   adjusted_ = given;
   adjusted_.current.shape /= std::max(level / kRegrowLevel, rest / kRestLevel);

@@ -34,6 +34,13 @@ struct GuideStats {
   int brakes = 0;
   int invalid_inputs = 0;
   int regrown = 0;  // solves with the current ellipse grown to hold the agent and its stop (Step)
+  int held_pairs = 0;  // solves held in an ellipse of the last pair solved (HoldingAgent)
+  // Failed solves of the primary solver that it solved on the problem
+  // relaxed (Relax): a later crossing, or the last solved pair of ellipses.
+  int relaxed = 0;
+  // Failed solves of a deadlock break's crossing brought forward, after
+  // which the plan in hand is flown on (Recover).
+  int forward_out_of_reach = 0;
 };
 
 class Guide {
@@ -72,17 +79,24 @@ class Guide {
   // The steps of Step: the solve of a valid input into results_[slot], and
   // the command's source.
   SolveStatus Solve(const NmpcInput& given, int slot);
-  // `given`, or adjusted_ with the current ellipse grown to hold the agent.
+  // `given`, or adjusted_ with the current ellipse grown to hold the agent,
+  // or with the last pair solved.
   const NmpcInput& HoldingAgent(const NmpcInput& given);
   void PrepareStart(const NmpcInput& input);  // start_, warm from the plan or cold
   void SolveAgain(NmpcSolver& solver, SolveResult* result);
+  void Recover(const NmpcInput& posed, SolveResult* result);
+  // After the primary failed on `posed`: the primary again on problems that
+  // ask less of the agent; true if one is solved.
+  bool Relax(const NmpcInput& posed, SolveResult* result);
+  bool SolveWithSwitch(const NmpcInput& input, int switch_step, SolveResult* result);
   void ChooseSource(const NmpcInput& given, int slot);
   void Brake(const unicycle::State& state);
   // Sets the problem for `input` and start_ (the switch step and, at the
   // end of a switch, the next ellipse for both); returns the input posed.
   // bring_forward: a deadlock break may bring the switch forward (SwitchStep).
   const NmpcInput& SetProblem(const NmpcInput& input, bool bring_forward = true);
-  int SwitchStep(const NmpcInput& input, bool bring_forward) const;
+  // brought_forward, if given: whether it was.
+  int SwitchStep(const NmpcInput& input, bool bring_forward, bool* brought_forward = nullptr) const;
 
   // Levels in a grown ellipse (HoldingAgent): of the agent, and of where it
   // would stop braking straight ahead.
@@ -90,6 +104,10 @@ class Guide {
   static constexpr double kRestLevel = 0.9;
   NmpcProblem problem_;
   NmpcInput adjusted_, switched_;  // inputs as posed (see HoldingAgent and SetProblem)
+  NmpcInput solved_;               // the input of the last usable solve (Relax)
+  bool has_solved_ = false;
+  bool grown_ = false, solved_grown_ = false;  // the input was grown (HoldingAgent), and solved_'s
+  bool brought_forward_ = false;               // the switch step of the problem set (SetProblem)
   std::unique_ptr<NmpcSolver> solver_;
   std::unique_ptr<NmpcSolver> fallback_;  // may be null
   SolveResult results_[2];                // the plan flown and the one being solved

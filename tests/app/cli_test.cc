@@ -108,7 +108,8 @@ TEST(Cli, RunOnTheDefaultSceneWritesTrajectoryPictureAndSummary) {
               1e-9);
   EXPECT_GT(summary.at("tmt_ratio").get<double>(), (geodesic - 1.0) / geodesic);
   for (const char* key : {"tmt_s", "mpc_median_ms", "mpc_p95_ms", "solves", "fallbacks", "brakes",
-                          "regrown", "stalled", "solver_fallbacks", "deadlock_breaks"}) {
+                          "regrown", "held_pairs", "relaxed", "forward_out_of_reach", "stalled",
+                          "solver_fallbacks", "deadlock_breaks"}) {
     EXPECT_TRUE(summary.contains(key)) << key;
   }
   EXPECT_EQ(ReadText(out / "trajectory.png").substr(0, 8), "\x89PNG\r\n\x1a\n");

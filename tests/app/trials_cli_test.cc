@@ -166,8 +166,8 @@ TEST(TrialsCli, WorkersAndMergedShardsGiveTheSingleRunsFiles) {
   EXPECT_EQ(Lines(csv_a)[0],
             "trial,scene,method,start,seed,human_x,human_y,human_yaw,uav_x,uav_y,uav_yaw,"
             "exit_distance_m,reached,tmt_s,attention_rate,collisions,geodesic_m,tmt_ratio,"
-            "mpc_median_ms,mpc_p95_ms,steps,solves,fallbacks,brakes,regrown,stalled,solver,"
-            "solver_fallbacks,deadlock_breaks");
+            "mpc_median_ms,mpc_p95_ms,steps,solves,fallbacks,brakes,regrown,held_pairs,relaxed,"
+            "forward_out_of_reach,stalled,solver,solver_fallbacks,deadlock_breaks");
   // Two workers: the same files but for the measured solve times.
   EXPECT_EQ(WithoutTiming(ReadText(b / "results.csv")), WithoutTiming(csv_a));
   EXPECT_EQ(ReadText(b / "summary.json"), ReadText(a / "summary.json"));
@@ -373,13 +373,13 @@ std::string TwoRowCsv() {
   const std::string header =
       "trial,scene,method,start,seed,human_x,human_y,human_yaw,uav_x,uav_y,uav_yaw,"
       "exit_distance_m,reached,tmt_s,attention_rate,collisions,geodesic_m,tmt_ratio,"
-      "mpc_median_ms,mpc_p95_ms,steps,solves,fallbacks,brakes,regrown,stalled,solver,"
-      "solver_fallbacks,deadlock_breaks\n";
+      "mpc_median_ms,mpc_p95_ms,steps,solves,fallbacks,brakes,regrown,held_pairs,relaxed,"
+      "forward_out_of_reach,stalled,solver,solver_fallbacks,deadlock_breaks\n";
   return header +
-         "0,s.yaml,context,0,11,-5,1,0,-3.5,1,0,8,1,7.3,1,0,8.2,0.89,6.9,9.7,73,73,0,0,0,0,"
-         "structured,2,1\n"
-         "1,s.yaml,hand-off,0,11,-5,1,0,-3.5,1,0,8,1,9.5,,0,8.2,1.15,0,0,95,0,0,0,0,0,structured,"
-         "0,0\n";
+         "0,s.yaml,context,0,11,-5,1,0,-3.5,1,0,8,1,7.3,1,0,8.2,0.89,6.9,9.7,73,73,0,0,0,0,0,0,"
+         "0,structured,2,1\n"
+         "1,s.yaml,hand-off,0,11,-5,1,0,-3.5,1,0,8,1,9.5,,0,8.2,1.15,0,0,95,0,0,0,0,0,0,0,0,"
+         "structured,0,0\n";
 }
 
 TEST(TrialsCliBadInput, MergeOfAFolderWithoutResults) {
@@ -442,7 +442,7 @@ TEST(TrialsCliBadInput, MergeOfAMalformedResultsCsv) {
   // A short row, and a file that is not a results.csv at all.
   WriteText(bad, TwoRowCsv() + "4,s.yaml,context,1\n");
   ExpectFailsCleanly("merge " + Quote(dir / "bad") + " --out " + Quote(dir / "m"), dir / "m",
-                     {bad.string() + ":4: ", "expected 29 fields, got 4"});
+                     {bad.string() + ":4: ", "expected 32 fields, got 4"});
   WriteText(bad, "t,x,y\n1,2,3\n");
   ExpectFailsCleanly("merge " + Quote(dir / "bad") + " --out " + Quote(dir / "m"), dir / "m",
                      {bad.string() + ":1: ", "not a results.csv"});

@@ -2,7 +2,9 @@
 // (scenes simple, maze and forest, 40 starts each) in which the paper's guide
 // and the person stood for good before the guide learnt to break a deadlock
 // (DESIGN.md, "Breaking a deadlock"). Each is run as the sweep runs it, from
-// the same sampled start, and must reach the exit.
+// the same sampled start, and must reach the exit with no collision. Most
+// get through by a break; some now need none (the guide holds an agent in
+// the last pair of ellipses, DESIGN.md "Problems with no plan").
 #include <gtest/gtest.h>
 
 #include <map>
@@ -68,9 +70,9 @@ TEST_P(DeadlockRegression, TheTrialThatStalledReachesTheExit) {
   const TrialResult r = RunSetupTrial(setup);
   EXPECT_TRUE(r.reached) << t.scene << " start " << t.start << " " << t.method << ": tmt "
                          << r.tmt_s << ", stalled " << r.stalled;
-  EXPECT_GE(r.deadlock_breaks, 1) << "reached without breaking a deadlock";
+  EXPECT_EQ(r.collisions, 0);
   ::testing::Test::RecordProperty("tmt_s", std::to_string(r.tmt_s));
-  ::testing::Test::RecordProperty("collisions", r.collisions);
+  ::testing::Test::RecordProperty("deadlock_breaks", r.deadlock_breaks);
 }
 
 std::string Name(const ::testing::TestParamInfo<StalledTrial>& info) {

@@ -111,6 +111,9 @@ void ExpectSameRow(const TrialRow& a, const TrialRow& b, bool timing) {
   EXPECT_EQ(s.fallbacks, t.fallbacks);
   EXPECT_EQ(s.brakes, t.brakes);
   EXPECT_EQ(s.regrown, t.regrown);
+  EXPECT_EQ(s.held_pairs, t.held_pairs);
+  EXPECT_EQ(s.relaxed, t.relaxed);
+  EXPECT_EQ(s.forward_out_of_reach, t.forward_out_of_reach);
   EXPECT_EQ(s.stalled, t.stalled);
   EXPECT_EQ(s.solver_fallbacks, t.solver_fallbacks);
 }
@@ -487,6 +490,9 @@ std::vector<TrialRow> HandMadeRows() {
   rows[0].summary.fallbacks = 1;
   rows[0].summary.brakes = 3;
   rows[0].summary.regrown = 5;
+  rows[0].summary.held_pairs = 6;
+  rows[0].summary.relaxed = 7;
+  rows[0].summary.forward_out_of_reach = 8;
   rows[0].solver = SolverKind::kStructured;
   rows[0].summary.solver_fallbacks = 4;
   rows[1] = rows[0];
@@ -534,11 +540,11 @@ TEST(ResultsCsv, HasTheHeaderAndEmptyFieldsForWhatIsNotThere) {
   EXPECT_EQ(header,
             "trial,scene,method,start,seed,human_x,human_y,human_yaw,uav_x,uav_y,uav_yaw,"
             "exit_distance_m,reached,tmt_s,attention_rate,collisions,geodesic_m,tmt_ratio,"
-            "mpc_median_ms,mpc_p95_ms,steps,solves,fallbacks,brakes,regrown,stalled,solver,"
-            "solver_fallbacks,deadlock_breaks");
+            "mpc_median_ms,mpc_p95_ms,steps,solves,fallbacks,brakes,regrown,held_pairs,relaxed,"
+            "forward_out_of_reach,stalled,solver,solver_fallbacks,deadlock_breaks");
   EXPECT_THAT(first, StartsWith("0,scenes/simple.yaml,context,0,9223372036854775807,0.1,"));
-  EXPECT_THAT(first, EndsWith(",1404,1404,1,3,5,0,structured,4,0"));
-  EXPECT_THAT(failed, EndsWith(",5,1,ipopt,0,0"));
+  EXPECT_THAT(first, EndsWith(",1404,1404,1,3,5,6,7,8,0,structured,4,0"));
+  EXPECT_THAT(failed, EndsWith(",5,6,7,8,1,ipopt,0,0"));
   EXPECT_THAT(handoff, HasSubstr(",hand-off,"));
   EXPECT_THAT(handoff, HasSubstr(",140.39999999999998,,2,61.7,"));     // no attention
   EXPECT_THAT(failed, HasSubstr(",0,140.39999999999998,0,2,,,6.3,"));  // no geodesic, no ratio
@@ -578,9 +584,9 @@ TEST(ResultsCsv, MalformedInputNamesTheFileAndLine) {
               StartsWith("shard/results.csv:1: not a results.csv"));
   // Line 3 (the second row) broken in turn.
   std::string short_row = lines[1].substr(0, lines[1].rfind(','));
-  EXPECT_EQ(ParseError(with_line3(short_row)), "shard/results.csv:3: expected 29 fields, got 28");
+  EXPECT_EQ(ParseError(with_line3(short_row)), "shard/results.csv:3: expected 32 fields, got 31");
   EXPECT_EQ(ParseError(with_line3(lines[1] + ",1")),
-            "shard/results.csv:3: expected 29 fields, got 30");
+            "shard/results.csv:3: expected 32 fields, got 33");
   std::string bad_number = lines[1];
   bad_number.replace(bad_number.find(",0.1,"), 5, ",0.1x,");
   EXPECT_EQ(ParseError(with_line3(bad_number)),

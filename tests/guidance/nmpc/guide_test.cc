@@ -1,5 +1,6 @@
 // The receding-horizon guide: fallback and braking when the solver fails,
-// the fallback solver, invalid input, the switch-step rule in the loop, and a closed loop with a
+// the fallback solver, a failed crossing posed later, an agent held in the
+// last pair of ellipses, invalid input, the switch-step rule in the loop, and a closed loop with a
 // following human along a long corridor.
 #include "guidance/nmpc/guide.h"
 
@@ -18,6 +19,7 @@
 #include "guidance/nmpc/route_follower.h"
 #include "guidance/nmpc/stage_cost.h"
 #include "guidance/nmpc/warm_start.h"
+#include "guidance/solvers/interior_point_solver.h"
 #include "tests/guidance/test_support.h"
 
 namespace evacsim::guidance {
@@ -413,6 +415,111 @@ TEST(GuideTest, BothSolversFailingFallsBackOnThePreviousPlan) {
   EXPECT_EQ(guide.stats().solver_fallbacks, 1);
   EXPECT_EQ(guide.stats().cold_retries, 1);
   EXPECT_EQ(guide.stats().fallbacks, 1);
+}
+
+// A crossing into the next ellipse that the agent can reach: a plan from
+// rest at (0.5, 0) toward a goal in the next ellipse, which the current one
+// meets at x = 1 to 2.
+NmpcInput CrossingInput() {
+  NmpcInput in = LeadInput();
+  in.initial << 0.5, 0.0, 0.0, 0.0, 0.0;
+  in.human = {-1.0, 0.0};
+  in.current = EllipseFromAxes({0.0, 0.0}, 2.0, 1.0);
+  in.next = EllipseFromAxes({5.0, 0.0}, 4.0, 1.5);
+  in.goal = {4.5, 0.0};  // within the horizon's reach: the first plan ends in the next ellipse
+  return in;
+}
+
+// Two periods flown from `in`: the second plan's crossing is the warm
+// start's, at knot guide->problem().switch_step().
+void PlanACrossing(Guide* guide, NmpcInput* in) {
+  for (int period = 0; period < 2; ++period) {
+    ASSERT_EQ(guide->Step(*in, 0.1).source, CommandSource::kPlan);
+    in->initial = unicycle::Rk4Step(in->initial, guide->ControlAt(0.0), guide->ControlAt(0.1), 0.1);
+  }
+  ASSERT_LE(guide->problem().switch_step(), 20);
+}
+
+// The structured backend, with Ipopt as the fallback, counted.
+struct StructuredGuide {
+  StructuredGuide() {
+    auto fallback_owned =
+        std::make_unique<ScriptedSolver>([](int, const Iterate&) { return false; });
+    fallback = fallback_owned.get();
+    guide =
+        std::make_unique<Guide>(NmpcParams{}, MakeStructuredSolver(), std::move(fallback_owned));
+  }
+  ScriptedSolver* fallback;
+  std::unique_ptr<Guide> guide;
+};
+
+TEST(GuideTest, ACrossingOutOfReachIsPosedLaterNotHandedToTheFallback) {
+  StructuredGuide g;
+  NmpcInput in = CrossingInput();
+  ASSERT_NO_FATAL_FAILURE(PlanACrossing(g.guide.get(), &in));
+  const int planned = g.guide->problem().switch_step();
+  // Pushed 2 m back at rest: the warm start still crosses at `planned`,
+  // which the agent can no longer reach (2.5 m from rest needs 1.8 s).
+  in.initial << -1.5, 0.0, 0.0, 0.0, 0.0;
+  const GuideCommand& cmd = g.guide->Step(in, 0.0);
+  EXPECT_EQ(cmd.source, CommandSource::kPlan) << ToString(cmd.status);
+  EXPECT_EQ(g.guide->stats().relaxed, 1);
+  EXPECT_EQ(g.guide->stats().solver_fallbacks, 0);
+  EXPECT_EQ(g.fallback->calls(), 0);
+  const int later = g.guide->problem().switch_step();
+  EXPECT_GT(later, planned);
+  const SolveResult& plan = *g.guide->plan();
+  for (int k = 0; k < plan.states.cols(); ++k) {
+    const Ellipse& e = k < later ? in.current : in.next;
+    EXPECT_LE(e.Level(plan.states.col(k).head<2>()), 1.0 + 1e-6) << k;
+  }
+}
+
+TEST(GuideTest, ABreaksCrossingBroughtForwardOutOfReachFliesThePlanInHand) {
+  StructuredGuide g;
+  NmpcInput in = CrossingInput();
+  in.breaking_deadlock = true;
+  ASSERT_NO_FATAL_FAILURE(PlanACrossing(g.guide.get(), &in));
+  const Eigen::MatrixXd controls = g.guide->plan()->controls;
+  in.initial << -1.5, 0.0, 0.0, 0.0, 0.0;
+  const GuideCommand& cmd = g.guide->Step(in, 0.0);
+  EXPECT_EQ(cmd.source, CommandSource::kFallbackPlan) << ToString(cmd.status);
+  EXPECT_EQ(g.guide->plan()->controls, controls);
+  EXPECT_EQ(g.guide->stats().forward_out_of_reach, 1);
+  EXPECT_EQ(g.guide->stats().relaxed, 0);
+  EXPECT_EQ(g.fallback->calls(), 0);
+}
+
+TEST(GuideTest, AnAgentANewPairDoesNotHoldIsHeldInTheLastPairsEllipse) {
+  // Flying east at 1.2 m/s inside A, it can brake there. The route then
+  // offers the pair (B, A): B, north of A, does not hold the agent.
+  const Ellipse a = EllipseFromAxes({0.0, 0.0}, 2.0, 1.0);
+  const Ellipse b = EllipseFromAxes({0.0, 2.5}, 2.0, 2.0);
+  NmpcInput in = LeadInput();
+  in.initial << 1.0, 0.0, 0.0, 1.2, 0.0;
+  in.human = {-1.0, 0.0};
+  in.current = a;
+  in.next = EllipseFromAxes({4.0, 0.0}, 2.5, 1.0);
+  in.goal = {4.0, 0.0};
+  Guide guide(NmpcParams{}, MakeStructuredSolver());
+  ASSERT_EQ(guide.Step(in, 0.1).source, CommandSource::kPlan);
+  in.current = b;
+  in.next = a;
+  in.goal = {0.0, 2.5};
+  ASSERT_GT(b.Level(in.initial.head<2>()), 1.0);
+  const GuideCommand& cmd = guide.Step(in, 0.0);
+  EXPECT_EQ(cmd.source, CommandSource::kPlan) << ToString(cmd.status);
+  EXPECT_EQ(guide.stats().held_pairs, 1);
+  EXPECT_EQ(guide.stats().regrown, 0);  // not B grown past the free space
+  const NmpcInput& posed = guide.problem().input();
+  EXPECT_EQ(posed.current.center, a.center);
+  EXPECT_EQ(posed.current.shape, a.shape);
+  EXPECT_EQ(posed.next.center, b.center);
+  const SolveResult& plan = *guide.plan();
+  for (int k = 0; k < plan.states.cols(); ++k) {
+    const Eigen::Vector2d p = plan.states.col(k).head<2>();
+    EXPECT_LE(std::min(a.Level(p), b.Level(p)), 1.0 + 1e-6) << k;
+  }
 }
 
 TEST(GuideTest, InvalidInputIsReportedNotSolvedAndDoesNotThrow) {
