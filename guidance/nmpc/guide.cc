@@ -165,8 +165,10 @@ void Guide::Recover(const NmpcInput& posed, SolveResult* result) {
 // ellipses has just changed (sight lost, the route turned back) under an
 // agent too fast to stop in the new current one. Both ellipses of a pair
 // are free space, so a later crossing, and the last pair solved, ask less of
-// the agent and stay as safe. On failure the problem is `posed` again, for
-// the fallback solver.
+// the agent and stay as safe. (The last pair is offered even if its current
+// ellipse was grown: it was flown a period ago, and leaving it out gave 7
+// collision steps in the Table I sweep.) On failure the problem is `posed`
+// again, for the fallback solver.
 bool Guide::Relax(const NmpcInput& posed, SolveResult* result) {
   const int n = problem_.steps();
   const int s = problem_.switch_step();

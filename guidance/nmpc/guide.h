@@ -104,7 +104,7 @@ class Guide {
   static constexpr double kRestLevel = 0.9;
   NmpcProblem problem_;
   NmpcInput adjusted_, switched_;  // inputs as posed (see HoldingAgent and SetProblem)
-  NmpcInput solved_;               // the input of the last usable solve (Relax)
+  NmpcInput solved_;               // the input of the last usable solve (HoldingAgent, Relax)
   bool has_solved_ = false;
   bool grown_ = false, solved_grown_ = false;  // the input was grown (HoldingAgent), and solved_'s
   bool brought_forward_ = false;               // the switch step of the problem set (SetProblem)
