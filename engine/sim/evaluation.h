@@ -38,7 +38,7 @@ struct TrialSummary {
   double mpc_p95_ms = 0.0;
   int steps = 0, solves = 0, fallbacks = 0, brakes = 0;
   int regrown = 0;     // solves with the current ellipse grown to hold the UAV (GuideStats)
-  int held_pairs = 0;  // solves on the last solved pair of ellipses (GuideStats)
+  int held_pairs = 0;  // solves held in an ellipse of the last pair solved (GuideStats)
   int relaxed = 0;     // failed solves solved on a relaxed problem (GuideStats)
   int forward_out_of_reach = 0;  // a break's crossings brought forward out of reach (GuideStats)
   // Failed solves of the structured backend solved again by Ipopt (GuideStats);
