@@ -24,6 +24,7 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio highgui)
 find_package(assimp 5 REQUIRED)  # mesh files of any format, for the 3D world
+find_package(Boost 1.74 REQUIRED)  # header-only: Geometry (Fréchet) and Math (F distribution)
 # Bullet's CMake config gives paths relative to nothing (Debian 3.24), so
 # pkg-config; single precision, as the mesh is stored in floats.
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet)

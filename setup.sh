@@ -18,6 +18,7 @@ packages=(
   libassimp-dev libbullet-dev  # the 3D world: mesh files of any format, collisions and sight
   libosmesa6-dev             # off-screen OpenGL on the CPU (llvmpipe): the rendered views
   libgtest-dev libgmock-dev  # configure reads tests/ in both modes
+  libboost-dev               # Boost.Geometry and Boost.Math (analyze), header-only
 )
 if [[ "$mode" == test ]]; then
   packages+=(ffmpeg)   # ffprobe: the CLI test counts the video's frames

@@ -1,6 +1,7 @@
 # app: the evacsim command line.
 add_executable(evacsim
   main.cc
+  analyze_command.cc
   bench/bench_command.cc
   bench/detect_bench.cc
   bench/map_bench.cc
@@ -25,7 +26,7 @@ target_include_directories(evacsim PRIVATE "${app_root}")
 # opencv_highgui (play's window) brings libGL behind it; libOSMesa, linked directly
 # through evacsim_render, comes first in the lookup, so its gl* functions win.
 target_link_libraries(evacsim PRIVATE
-  evacsim_batch evacsim_perception_eval evacsim_recording evacsim_scene evacsim_sim evacsim_maps evacsim_pictures evacsim_world
+  evacsim_analysis evacsim_batch evacsim_perception_eval evacsim_recording evacsim_scene evacsim_sim evacsim_maps evacsim_pictures evacsim_world
   evacsim_common evacsim_guidance CLI11::CLI11
   opencv_highgui     # play's window
   opencv_imgcodecs)  # bench detect --misses

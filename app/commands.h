@@ -12,5 +12,6 @@ void AddTrialsCommand(CLI::App& app);
 void AddRenderCommand(CLI::App& app);
 void AddVideoCommand(CLI::App& app);
 void AddPlayCommand(CLI::App& app);
+void AddAnalyzeCommand(CLI::App& app);
 
 }  // namespace evacsim::app

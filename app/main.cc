@@ -16,13 +16,14 @@ int main(int argc, char** argv) {
   evacsim::app::AddRenderCommand(app);
   evacsim::app::AddVideoCommand(app);
   evacsim::app::AddPlayCommand(app);
+  evacsim::app::AddAnalyzeCommand(app);
   evacsim::app::AddBenchCommand(app);
   try {
     app.parse(argc, argv);
     if (app.get_subcommands().empty()) {
       std::fprintf(
           stderr,
-          "evacsim: a subcommand is required: run, trials, merge, map, render, video, play, bench "
+          "evacsim: a subcommand is required: run, trials, merge, map, render, video, play, analyze, bench "
           "(see evacsim --help)\n");
       return 2;
     }

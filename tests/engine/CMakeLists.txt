@@ -1,9 +1,10 @@
 # The engine's tests, in one binary; each folder lists its own sources.
 evacsim_test_binary(engine_tests unit)
 target_link_libraries(engine_tests PRIVATE
-  evacsim_batch evacsim_scene evacsim_sim evacsim_maps evacsim_perception_eval evacsim_perception evacsim_pictures evacsim_recording evacsim_render evacsim_render_core
+  evacsim_analysis evacsim_batch evacsim_scene evacsim_sim evacsim_maps evacsim_perception_eval evacsim_perception evacsim_pictures evacsim_recording evacsim_render evacsim_render_core
   evacsim_world evacsim_humans evacsim_common evacsim_guidance
   opencv_core opencv_imgcodecs opencv_videoio)  # tests that write and read back images and video
+add_subdirectory(analysis)
 add_subdirectory(batch)
 add_subdirectory(common)
 add_subdirectory(humans)

@@ -1,0 +1,83 @@
+// evacsim analyze: groups of runs (run folders or outside trajectory logs)
+// compared by their Fréchet distances and peak human speeds (the paper's
+// Sec. IV-D): report.md, stats.json and a box plot per metric.
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "app/commands.h"
+#include "engine/analysis/box_plot.h"
+#include "engine/analysis/group_analysis.h"
+#include "engine/common/atomic_file.h"
+
+namespace evacsim::app {
+namespace {
+
+struct AnalyzeOptions {
+  std::vector<std::string> groups;  // NAME=PATH, repeated
+  std::string out = "out/analysis";
+  engine::PathMetricsParams params;
+};
+
+// NAME=PATH in order, the paths of one NAME forming one group.
+std::vector<engine::RunGroup> ParseGroups(const std::vector<std::string>& specs) {
+  std::vector<engine::RunGroup> groups;
+  for (const std::string& spec : specs) {
+    const size_t eq = spec.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == spec.size()) {
+      throw std::invalid_argument("--group " + spec + ": expected NAME=PATH");
+    }
+    const std::string name = spec.substr(0, eq);
+    auto it = groups.begin();
+    while (it != groups.end() && it->name != name) ++it;
+    if (it == groups.end()) it = groups.insert(groups.end(), {name, {}});
+    it->paths.emplace_back(spec.substr(eq + 1));
+  }
+  return groups;
+}
+
+void Write(const std::string& out, const engine::GroupAnalysis& a) {
+  const std::filesystem::path dir(out);
+  engine::EnsureWritableDirectory(dir);
+  std::vector<std::string> names;
+  for (const engine::RunGroup& g : a.groups) names.push_back(g.name);
+  for (const engine::MetricAnalysis* m : {&a.frechet, &a.max_speed}) {
+    const bool frechet = m == &a.frechet;
+    const std::vector<unsigned char> png =
+        engine::BoxPlotPng(frechet ? "Frechet distance, human to robot" : "Peak human speed",
+                           frechet ? "m" : "m/s", names, m->values);
+    engine::WriteFileAtomically(
+        dir / (m->name + ".png"),
+        std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
+  }
+  engine::WriteFileAtomically(dir / "stats.json", engine::StatsJson(a).dump(2) + "\n");
+  engine::WriteFileAtomically(dir / "report.md", engine::ReportMarkdown(a));
+}
+
+}  // namespace
+
+void AddAnalyzeCommand(CLI::App& app) {
+  auto o = std::make_shared<AnalyzeOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "analyze", "Fréchet distance and peak speed of groups of runs, with ANOVA and Tukey HSD");
+  cmd->add_option("--group", o->groups,
+                  "NAME=PATH: a run folder or a trajectory log (t, human_x, human_y, robot_x, "
+                  "robot_y); repeat it, the same NAME forming one group")
+      ->required();
+  cmd->add_option("--out", o->out, "Output folder for report.md, stats.json and the box plots")
+      ->capture_default_str();
+  cmd->add_option("--window", o->params.window_s, "Moving average window, s")
+      ->capture_default_str();
+  cmd->add_option("--step", o->params.step_s, "Resampling step of both paths, s")
+      ->capture_default_str();
+  cmd->callback([o] {
+    const engine::GroupAnalysis a = engine::AnalyzeGroups(ParseGroups(o->groups), o->params);
+    Write(o->out, a);
+    std::printf("wrote report.md, stats.json, frechet_m.png and max_speed_mps.png to %s\n",
+                o->out.c_str());
+    std::printf("%s\n", engine::StatsJson(a).dump().c_str());
+  });
+}
+
+}  // namespace evacsim::app
