@@ -1,3 +1,5 @@
+// One-way ANOVA against textbook examples with published tables, a case by
+// hand, and its bad input.
 #include "engine/analysis/one_way_anova.h"
 
 #include <gmock/gmock.h>
@@ -10,34 +12,15 @@
 #include <string>
 #include <vector>
 
+#include "tests/engine/analysis/textbook_data.h"
+
 namespace evacsim::engine {
 namespace {
 
+using test_data::ErrorOf;
+using test_data::kKentonFood;
+using test_data::kPlasmaEtching;
 using ::testing::HasSubstr;
-
-// The message of the std::invalid_argument that `f` throws ("" if none).
-template <typename F>
-std::string ErrorOf(F f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "";
-}
-
-// Montgomery, "Design and Analysis of Experiments" (8th ed.), Example 3.1: etch
-// rate (angstrom/min) of a plasma etcher at RF power 160, 180, 200 and 220 W.
-const std::vector<std::vector<double>> kPlasmaEtching = {{575, 542, 530, 539, 570},
-                                                         {565, 593, 590, 579, 610},
-                                                         {600, 651, 610, 637, 629},
-                                                         {725, 700, 715, 685, 710}};
-
-// Kutner et al., "Applied Linear Statistical Models" (5th ed.), Table 16.1: the
-// Kenton Food Company's cases sold for four package designs (one store of design
-// 3 dropped out, so the groups are of 5, 5, 4 and 5).
-const std::vector<std::vector<double>> kKentonFood = {
-    {11, 17, 16, 14, 15}, {12, 10, 15, 19, 11}, {23, 20, 18, 17}, {27, 33, 22, 26, 28}};
 
 TEST(OneWayAnova, ReproducesMontgomerysPlasmaEtchingTable) {
   // Montgomery Example 3.1, its ANOVA table: SS 66,870.55 and 5,339.20 on 3 and 16 df,

@@ -1,3 +1,5 @@
+// The studentized range distribution against Harter's tables, Student's t for
+// two groups and the range of normals, its quantile, and its bad arguments.
 #include "engine/analysis/studentized_range.h"
 
 #include <gmock/gmock.h>
@@ -10,23 +12,15 @@
 #include <stdexcept>
 #include <string>
 
+#include "tests/engine/analysis/textbook_data.h"
+
 namespace evacsim::engine {
 namespace {
 
+using test_data::ErrorOf;
 using ::testing::HasSubstr;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-// The message of the std::invalid_argument that `f` throws ("" if none).
-template <typename F>
-std::string ErrorOf(F f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "";
-}
 
 struct TablePoint {
   double p;  // P(Q <= q)

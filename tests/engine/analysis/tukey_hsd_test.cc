@@ -1,3 +1,5 @@
+// Tukey HSD against textbook comparisons, the pooled t-test for two groups,
+// constant groups, and its bad input.
 #include "engine/analysis/tukey_hsd.h"
 
 #include <gmock/gmock.h>
@@ -11,34 +13,15 @@
 #include <vector>
 
 #include "engine/analysis/studentized_range.h"
+#include "tests/engine/analysis/textbook_data.h"
 
 namespace evacsim::engine {
 namespace {
 
+using test_data::ErrorOf;
+using test_data::kKentonFood;
+using test_data::kPlasmaEtching;
 using ::testing::HasSubstr;
-
-// The message of the std::invalid_argument that `f` throws ("" if none).
-template <typename F>
-std::string ErrorOf(F f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "";
-}
-
-// Montgomery, "Design and Analysis of Experiments" (8th ed.), Example 3.1 (plasma
-// etching at 160, 180, 200, 220 W; 5 runs each).
-const std::vector<std::vector<double>> kPlasmaEtching = {{575, 542, 530, 539, 570},
-                                                         {565, 593, 590, 579, 610},
-                                                         {600, 651, 610, 637, 629},
-                                                         {725, 700, 715, 685, 710}};
-
-// Kutner et al., "Applied Linear Statistical Models" (5th ed.), Table 16.1 (Kenton
-// Food Company; groups of 5, 5, 4 and 5; MSE = 10.55 on 15 df).
-const std::vector<std::vector<double>> kKentonFood = {
-    {11, 17, 16, 14, 15}, {12, 10, 15, 19, 11}, {23, 20, 18, 17}, {27, 33, 22, 26, 28}};
 
 TEST(TukeyHsd, ReproducesMontgomerysPlasmaEtchingComparisons) {
   // Montgomery Sec. 3.5, Tukey's test on Example 3.1: the mean differences 36.2, 74.2, 155.8, 38.0,
