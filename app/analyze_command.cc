@@ -7,9 +7,9 @@
 #include <vector>
 
 #include "app/commands.h"
-#include "engine/analysis/box_plot.h"
 #include "engine/analysis/group_analysis.h"
 #include "engine/common/atomic_file.h"
+#include "engine/pictures/box_plot.h"
 
 namespace evacsim::app {
 namespace {
@@ -37,21 +37,20 @@ std::vector<engine::RunGroup> ParseGroups(const std::vector<std::string>& specs)
   return groups;
 }
 
-void Write(const std::string& out, const engine::GroupAnalysis& a) {
+void Write(const std::string& out, const engine::GroupAnalysis& a,
+           const nlohmann::ordered_json& stats) {
   const std::filesystem::path dir(out);
   engine::EnsureWritableDirectory(dir);
   std::vector<std::string> names;
   for (const engine::RunGroup& g : a.groups) names.push_back(g.name);
   for (const engine::MetricAnalysis* m : {&a.frechet, &a.max_speed}) {
     const bool frechet = m == &a.frechet;
-    const std::vector<unsigned char> png =
-        engine::BoxPlotPng(frechet ? "Frechet distance, human to robot" : "Peak human speed",
-                           frechet ? "m" : "m/s", names, m->values);
     engine::WriteFileAtomically(
         dir / (m->name + ".png"),
-        std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
+        engine::BoxPlotPng(frechet ? "Frechet distance, human to robot" : "Peak human speed",
+                           frechet ? "m" : "m/s", names, m->values));
   }
-  engine::WriteFileAtomically(dir / "stats.json", engine::StatsJson(a).dump(2) + "\n");
+  engine::WriteFileAtomically(dir / "stats.json", stats.dump(2) + "\n");
   engine::WriteFileAtomically(dir / "report.md", engine::ReportMarkdown(a));
 }
 
@@ -73,10 +72,11 @@ void AddAnalyzeCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->callback([o] {
     const engine::GroupAnalysis a = engine::AnalyzeGroups(ParseGroups(o->groups), o->params);
-    Write(o->out, a);
+    const nlohmann::ordered_json stats = engine::StatsJson(a);
+    Write(o->out, a, stats);
     std::printf("wrote report.md, stats.json, frechet_m.png and max_speed_mps.png to %s\n",
                 o->out.c_str());
-    std::printf("%s\n", engine::StatsJson(a).dump().c_str());
+    std::printf("%s\n", stats.dump().c_str());
   });
 }
 

@@ -1,7 +1,6 @@
 # The paper's trajectory statistics (Sec. IV-D, Fig. 9): per-run path
 # metrics, and one-way ANOVA and Tukey HSD between groups of runs.
 evacsim_library(evacsim_analysis engine/analysis
-  box_plot.cc
   group_analysis.cc
   one_way_anova.cc
   path_metrics.cc
@@ -10,4 +9,4 @@ evacsim_library(evacsim_analysis engine/analysis
   tukey_hsd.cc)
 target_link_libraries(evacsim_analysis
   PUBLIC Boost::headers nlohmann_json::nlohmann_json
-  PRIVATE evacsim_common opencv_core opencv_imgproc opencv_imgcodecs)
+  PRIVATE evacsim_common)

@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "engine/common/statistics.h"
+
 namespace evacsim::engine {
 
 void CheckAnovaGroups(const std::vector<std::vector<double>>& groups) {
@@ -38,9 +40,7 @@ double GroupMean(const std::vector<double>& values) {
   if (std::all_of(values.begin(), values.end(), [&](double v) { return v == first; })) {
     return first;
   }
-  double sum = 0;
-  for (double v : values) sum += v;
-  return sum / values.size();
+  return Mean(values);
 }
 
 AnovaResult OneWayAnova(const std::vector<std::vector<double>>& groups) {

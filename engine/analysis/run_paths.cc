@@ -4,22 +4,22 @@
 #include <cstdlib>
 #include <sstream>
 
+#include "engine/common/csv_cells.h"
 #include "engine/common/printable.h"
 #include "engine/common/read_file.h"
 
 namespace evacsim::engine {
 namespace {
 
+// The line's cells without the blanks around them (logs from outside are
+// often written with ", ").
 std::vector<std::string> SplitCommas(const std::string& line) {
-  std::vector<std::string> cells;
-  std::string cell;
-  std::istringstream in(line);
-  while (std::getline(in, cell, ',')) {
+  std::vector<std::string> cells = CsvCells(line);
+  for (std::string& cell : cells) {
     const size_t first = cell.find_first_not_of(" \t\r");
     const size_t last = cell.find_last_not_of(" \t\r");
-    cells.push_back(first == std::string::npos ? "" : cell.substr(first, last - first + 1));
+    cell = first == std::string::npos ? "" : cell.substr(first, last - first + 1);
   }
-  if (!line.empty() && line.back() == ',') cells.emplace_back();
   return cells;
 }
 

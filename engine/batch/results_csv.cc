@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include "engine/common/csv_cells.h"
+
 namespace evacsim::engine {
 
 namespace {
@@ -153,15 +155,6 @@ std::string Header() {
   return header;
 }
 
-// The line's cells, split at commas (a trailing comma ends an empty cell).
-std::vector<std::string> Cells(const std::string& line) {
-  std::vector<std::string> f;
-  std::stringstream fields(line);
-  for (std::string cell; std::getline(fields, cell, ',');) f.push_back(cell);
-  if (!line.empty() && line.back() == ',') f.emplace_back();
-  return f;
-}
-
 }  // namespace
 
 std::string ResultsCsv(const std::vector<TrialRow>& rows) {
@@ -190,7 +183,7 @@ std::vector<TrialRow> ParseResultsCsv(const std::string& text, const std::string
   for (int line_no = 2; std::getline(in, line); ++line_no) {
     if (line.empty()) continue;
     const std::string where = file + ":" + std::to_string(line_no);
-    const std::vector<std::string> f = Cells(line);
+    const std::vector<std::string> f = CsvCells(line);
     if (f.size() != kColumnCount) {
       throw std::runtime_error(where + ": expected " + std::to_string(kColumnCount) +
                                " fields, got " + std::to_string(f.size()));

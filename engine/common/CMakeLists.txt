@@ -2,6 +2,7 @@
 # and atomic writing, text quoted in messages, the YAML reader, the worker pool.
 evacsim_library(evacsim_common engine/common
   atomic_file.cc
+  csv_cells.cc
   printable.cc
   read_file.cc
   statistics.cc

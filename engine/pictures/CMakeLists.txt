@@ -1,6 +1,8 @@
-# Top-down pictures of maps and trials (drawn on OpenCV canvases), their PNG
-# bytes, and the trial video (the only target with OpenCV's videoio).
+# Top-down pictures of maps and trials and the box plots of `analyze` (drawn
+# on OpenCV canvases), their PNG bytes, and the trial video (the only target
+# with OpenCV's videoio).
 evacsim_library(evacsim_pictures engine/pictures
+  box_plot.cc
   canvas.cc
   map_picture.cc
   offline_map_picture.cc

@@ -27,6 +27,20 @@ Eigen::Vector2d RestPoint(const UnicycleBounds& b, const unicycle::State& w) {
   return w.head<2>() + stop * Eigen::Vector2d(std::cos(theta), std::sin(theta));
 }
 
+// The same current and next ellipses (by centre: a grown ellipse keeps its
+// ellipse's centre).
+bool SamePair(const NmpcInput& a, const NmpcInput& b) {
+  return a.current.center == b.current.center && a.next.center == b.next.center;
+}
+
+// At s = 1 only knot 0 and the first midpoint are held in the current
+// ellipse. Once the agent is inside the next one too, that first stretch
+// may still leave the current ellipse (the agent at its edge, flying on
+// into the next): the switch is complete, and the next ellipse holds it all.
+bool SwitchComplete(const NmpcInput& input, int switch_step) {
+  return switch_step == 1 && input.next.Level(input.initial.head<2>()) < 1.0;
+}
+
 }  // namespace
 
 // NmpcProblem::ChooseSwitchStep, but for two cases. When no knot of the
@@ -53,9 +67,7 @@ int Guide::SwitchStep(const NmpcInput& input, bool bring_forward, bool* brought_
   }
   const NmpcInput& last = problem_.input();
   const int last_s = problem_.switch_step();
-  const bool same_switch = has_plan_ && last_s <= n &&
-                           last.current.center == input.current.center &&
-                           last.next.center == input.next.center;
+  const bool same_switch = has_plan_ && last_s <= n && SamePair(last, input);
   const bool forward = bring_forward && input.breaking_deadlock && same_switch && s >= last_s;
   if (brought_forward) *brought_forward = forward;
   return forward ? std::max(1, last_s - 1) : s;
@@ -63,11 +75,7 @@ int Guide::SwitchStep(const NmpcInput& input, bool bring_forward, bool* brought_
 
 const NmpcInput& Guide::SetProblem(const NmpcInput& input, bool bring_forward) {
   const int s = SwitchStep(input, bring_forward, &brought_forward_);
-  // At s = 1 only knot 0 and the first midpoint are held in the current
-  // ellipse. Once the agent is inside the next one too, that first stretch
-  // may still leave the current ellipse (the agent at its edge, flying on
-  // into the next): the switch is complete, and the next ellipse holds it all.
-  if (s == 1 && input.next.Level(input.initial.head<2>()) < 1.0) {
+  if (SwitchComplete(input, s)) {
     switched_ = input;
     switched_.current = input.next;
     problem_.SetInput(switched_, problem_.steps() + 1);
@@ -175,14 +183,13 @@ bool Guide::Relax(const NmpcInput& posed, SolveResult* result) {
   for (int later = 1; s + later <= n; later *= 2) {
     if (SolveWithSwitch(posed, s + later, result)) return true;
   }
-  if (has_solved_ && (solved_.current.center != posed.current.center ||
-                      solved_.next.center != posed.next.center)) {
+  if (has_solved_ && !SamePair(solved_, posed)) {
     NmpcInput last_pair = posed;
     last_pair.current = solved_.current;
     last_pair.next = solved_.next;
     int last_s = problem_.ChooseSwitchStep(last_pair.next, start_.z.data());
-    if (last_s == 1 && last_pair.next.Level(posed.initial.head<2>()) < 1.0) {
-      last_pair.current = last_pair.next;  // as SetProblem: the switch is complete
+    if (SwitchComplete(last_pair, last_s)) {
+      last_pair.current = last_pair.next;
       last_s = n + 1;
     }
     if (SolveWithSwitch(last_pair, last_s, result)) return true;
@@ -216,9 +223,7 @@ const NmpcInput& Guide::HoldingAgent(const NmpcInput& given) {
   const double level = given.current.Level(agent);
   grown_ = false;
   if (level <= 1.0) return given;
-  const bool new_pair =
-      solved_.current.center != given.current.center || solved_.next.center != given.next.center;
-  if (has_solved_ && !solved_grown_ && new_pair &&
+  if (has_solved_ && !solved_grown_ && !SamePair(solved_, given) &&
       (solved_.current.Contains(agent) || solved_.next.Contains(agent))) {
     adjusted_ = given;
     adjusted_.current = solved_.current.Contains(agent) ? solved_.current : solved_.next;
@@ -241,7 +246,7 @@ void Guide::PrepareStart(const NmpcInput& input) {
     // after a change of either, the shifted ones mislead more than help.
     const NmpcInput& last = problem_.input();
     if (last.human_lost != input.human_lost || last.breaking_deadlock != input.breaking_deadlock ||
-        last.current.center != input.current.center || last.next.center != input.next.center) {
+        !SamePair(last, input)) {
       start_.has_duals = false;
     }
   } else {
