@@ -1,7 +1,10 @@
-// evacsim analyze: groups of runs (run folders or outside trajectory logs)
+// evacsim analyze: groups of runs (run folders, folders of them, or outside
+// trajectory logs)
 // compared by their Fréchet distances and peak human speeds (the paper's
 // Sec. IV-D): report.md, stats.json and a box plot per metric.
+#include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
@@ -20,6 +23,19 @@ struct AnalyzeOptions {
   engine::PathMetricsParams params;
 };
 
+// A folder of run folders (a sweep's runs/METHOD) is its runs, in name
+// order; any other path is one run.
+std::vector<std::filesystem::path> RunsAt(const std::filesystem::path& path) {
+  namespace fs = std::filesystem;
+  if (!fs::is_directory(path) || fs::exists(path / "trajectory.csv")) return {path};
+  std::vector<fs::path> runs;
+  for (const fs::directory_entry& e : fs::directory_iterator(path)) {
+    if (e.is_directory() && fs::exists(e.path() / "trajectory.csv")) runs.push_back(e.path());
+  }
+  std::sort(runs.begin(), runs.end());
+  return runs.empty() ? std::vector<fs::path>{path} : runs;
+}
+
 // NAME=PATH in order, the paths of one NAME forming one group.
 std::vector<engine::RunGroup> ParseGroups(const std::vector<std::string>& specs) {
   std::vector<engine::RunGroup> groups;
@@ -32,7 +48,7 @@ std::vector<engine::RunGroup> ParseGroups(const std::vector<std::string>& specs)
     auto it = groups.begin();
     while (it != groups.end() && it->name != name) ++it;
     if (it == groups.end()) it = groups.insert(groups.end(), {name, {}});
-    it->paths.emplace_back(spec.substr(eq + 1));
+    for (std::filesystem::path& run : RunsAt(spec.substr(eq + 1))) it->paths.push_back(run);
   }
   return groups;
 }

@@ -1,11 +1,13 @@
-// evacsim trials: the Table I sweep (scenes x methods x starts) on J threads,
-// optionally one shard of it; evacsim merge: joins shards into one sweep.
+// evacsim trials: a sweep (scenes x messiness levels x starts x methods, the
+// paper's Tables I and II) in J worker processes, optionally one shard of it,
+// resumable; evacsim merge: joins shards into one sweep.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -14,6 +16,8 @@
 #include "app/human_option.h"
 #include "app/solver_option.h"
 #include "engine/batch/results_csv.h"
+#include "engine/batch/row_journal.h"
+#include "engine/batch/run_folder.h"
 #include "engine/batch/sweep.h"
 #include "engine/batch/sweep_summary.h"
 #include "engine/common/atomic_file.h"
@@ -34,8 +38,12 @@ struct TrialsOptions {
   int jobs = 0;  // 0: one per core
   std::string shard = "0/1";
   std::string out = "out/trials";
+  std::string messiness;  // comma-separated levels; empty: each scene's
+  int repeat = 0;
+  bool resume = false;
   std::string human;  // cone, vision or keys; empty: each scene's
   std::string keys;
+  std::string keys_dir;
 };
 
 std::vector<engine::GuidanceMethod> ParseMethods(const std::string& text) {
@@ -67,10 +75,60 @@ void ParseShard(const std::string& text, engine::SweepOptions* options) {
   options->shards = count;
 }
 
+std::vector<engine::Messiness> ParseLevels(const std::string& text) {
+  std::vector<engine::Messiness> levels;
+  std::stringstream in(text);
+  for (std::string name; std::getline(in, name, ',');) {
+    engine::Messiness level;
+    if (!engine::ParseMessiness(name, &level)) {
+      throw std::runtime_error("--messiness: unknown level '" + name.substr(0, 20) +
+                               "' (zero, medium or high)");
+    }
+    if (std::find(levels.begin(), levels.end(), level) != levels.end()) {
+      throw std::runtime_error("--messiness: '" + name + "' is given twice");
+    }
+    levels.push_back(level);
+  }
+  if (!text.empty() && levels.empty()) throw std::runtime_error("--messiness: no level given");
+  return levels;
+}
+
+// Furniture needs a scene that says where it may stand.
+void CheckLevels(const engine::Scene& scene, const std::vector<engine::Messiness>& levels) {
+  for (const engine::Messiness level : levels) {
+    if (level != engine::Messiness::kZero && scene.world.furniture_line == 0) {
+      throw std::runtime_error(scene.file + ": --messiness " + engine::ToString(level) +
+                               " needs world.furniture (where its furniture may stand)");
+    }
+  }
+}
+
+const char* const kJournal = "results.partial.csv";
+
+// --resume: the rows of the sweep that wrote `out` (results.csv) and of the
+// one stopped part-way there (the journal), each trial once.
+std::vector<engine::TrialRow> FinishedRows(const fs::path& out) {
+  std::vector<engine::TrialRow> rows;
+  const fs::path results = out / "results.csv", journal = out / kJournal;
+  if (fs::exists(results)) {
+    rows = engine::ParseResultsCsv(engine::ReadFile(results, "results"), results.string());
+    engine::CopyRunFolders(out / engine::kRunsFolder, out / engine::kPartialRunsFolder, rows);
+  }
+  if (fs::exists(journal)) {
+    for (engine::TrialRow& r : engine::ReadRowJournal(journal)) {
+      const bool seen = std::any_of(rows.begin(), rows.end(),
+                                    [&](const engine::TrialRow& o) { return o.trial == r.trial; });
+      if (!seen) rows.push_back(std::move(r));
+    }
+  }
+  return rows;
+}
+
 void WriteSweep(const fs::path& dir, const std::vector<engine::TrialRow>& rows) {
   engine::WriteFileAtomically(dir / "results.csv", engine::ResultsCsv(rows));
   engine::WriteFileAtomically(dir / "summary.json", engine::SweepSummary(rows).dump(2) + "\n");
   engine::WriteFileAtomically(dir / "table.md", engine::SweepTable(rows));
+  engine::CommitRunFolders(dir);
 }
 
 std::string Clock(double seconds) {
@@ -80,32 +138,62 @@ std::string Clock(double seconds) {
   return text;
 }
 
+std::vector<engine::Scene> LoadScenes(const TrialsOptions& o, const engine::SweepOptions& options,
+                                      std::vector<engine::WorldModel>* models) {
+  std::vector<engine::Scene> scenes;
+  models->resize(o.scenes.size());
+  for (size_t i = 0; i < o.scenes.size(); ++i) {
+    scenes.push_back(engine::LoadScene(o.scenes[i], &(*models)[i]));
+    engine::Scene& scene = scenes.back();
+    CheckLevels(scene, options.messiness);
+    if (o.solver) scene.guidance.solver = *o.solver;
+    ApplyHumanOptions(o.human, o.keys, &scene);
+    if (!o.keys_dir.empty() && scene.human.model != engine::HumanModel::kKeys) {
+      throw std::runtime_error("--keys-dir needs the key-file person (--human keys)");
+    }
+    // The person's checks, before the sweep (each trial's key file: RunSweep).
+    if (o.keys_dir.empty()) engine::MakeTrialSetup(scene, (*models)[i]);
+  }
+  return scenes;
+}
+
 void Trials(const TrialsOptions& o) {
   engine::SweepOptions options;
   options.methods = ParseMethods(o.methods);
+  options.messiness = ParseLevels(o.messiness);
   options.sampling = o.sampling;
+  options.repeat = o.repeat;
   options.jobs = o.jobs > 0 ? o.jobs : std::max(1, int(std::thread::hardware_concurrency()));
   ParseShard(o.shard, &options);
   options.Validate();
-  std::vector<engine::Scene> scenes;
-  std::vector<engine::WorldModel> models(o.scenes.size());
-  for (size_t i = 0; i < o.scenes.size(); ++i) {
-    scenes.push_back(engine::LoadScene(o.scenes[i], &models[i]));
-    if (o.solver) scenes.back().guidance.solver = *o.solver;
-    ApplyHumanOptions(o.human, o.keys, &scenes.back());
-    engine::MakeTrialSetup(scenes.back(), models[i]);  // the person's checks, before the sweep
-  }
+  std::vector<engine::WorldModel> models;
+  const std::vector<engine::Scene> scenes = LoadScenes(o, options, &models);
   const fs::path out(o.out);
   engine::EnsureWritableDirectory(out);  // before the sweep, not after it
+  options.runs_dir = out / engine::kPartialRunsFolder;
+  if (!o.keys_dir.empty()) options.keys_dir = fs::absolute(o.keys_dir);
+  if (o.resume) {
+    options.finished = FinishedRows(out);
+  } else {  // what a sweep stopped here left
+    fs::remove_all(options.runs_dir);
+    fs::remove(out / kJournal);
+  }
   std::string seeds;
   for (const engine::Scene& s : scenes) {
     seeds += (seeds.empty() ? "" : ", ") + s.file + " seed " + std::to_string(s.sim.seed) +
              " solver " + engine::ToString(s.guidance.solver) + " human " +
              engine::ToString(s.human.model);
   }
-  std::fprintf(stderr, "evacsim trials: %s; methods %s, %d starts, %d jobs, shard %s, out %s\n",
-               seeds.c_str(), o.methods.c_str(), options.sampling.count, options.jobs,
-               o.shard.c_str(), out.string().c_str());
+  std::fprintf(
+      stderr, "evacsim trials: %s; methods %s, messiness %s, %d %s, %d jobs, shard %s, out %s%s\n",
+      seeds.c_str(), o.methods.c_str(), o.messiness.empty() ? "the scenes'" : o.messiness.c_str(),
+      options.StartsPerLevel(), o.repeat > 0 ? "repeats" : "starts", options.jobs, o.shard.c_str(),
+      out.string().c_str(),
+      o.resume
+          ? (", resuming after " + std::to_string(options.finished.size()) + " finished trials")
+                .c_str()
+          : "");
+  engine::RowJournal journal(out / kJournal, o.resume);
 
   const auto t0 = std::chrono::steady_clock::now();
   const auto elapsed = [&]() {
@@ -113,12 +201,14 @@ void Trials(const TrialsOptions& o) {
   };
   int failed = 0;
   const auto progress = [&](const engine::TrialRow& row, int done, int total) {
+    journal.Append(row);
     failed += row.summary.reached ? 0 : 1;
     const double t = elapsed();
     std::fprintf(stderr,
-                 "trials: %d/%d (%d not reached) %s start %d %s: %s in %.1f s; elapsed %s, "
+                 "trials: %d/%d (%d not reached) %s %s start %d %s: %s in %.1f s; elapsed %s, "
                  "eta %s\n",
-                 done, total, failed, row.scene.c_str(), row.start, engine::ToString(row.method),
+                 done, total, failed, row.scene.c_str(), engine::ToString(row.messiness), row.start,
+                 engine::ToString(row.method),
                  row.summary.reached   ? "reached"
                  : row.summary.stalled ? "stalled, not reached"
                                        : "not reached",
@@ -127,9 +217,10 @@ void Trials(const TrialsOptions& o) {
   const std::vector<engine::TrialRow> rows =
       engine::RunSweep(scenes, options, progress, std::move(models));
   WriteSweep(out, rows);
+  fs::remove(out / kJournal);
   const double wall = elapsed();
   std::printf("%s", engine::SweepTable(rows).c_str());
-  std::printf("wrote results.csv, summary.json and table.md to %s\n", out.string().c_str());
+  std::printf("wrote results.csv, summary.json, table.md and runs/ to %s\n", out.string().c_str());
   nlohmann::ordered_json j;
   j["trials"] = rows.size();
   j["jobs"] = options.jobs;
@@ -170,6 +261,11 @@ void Merge(const MergeOptions& o) {
   }
   const fs::path out(o.out);
   engine::EnsureWritableDirectory(out);
+  fs::remove_all(out / engine::kPartialRunsFolder);
+  for (const std::string& dir : o.dirs) {
+    engine::CopyRunFolders(fs::path(dir) / engine::kRunsFolder, out / engine::kPartialRunsFolder,
+                           rows);
+  }
   WriteSweep(out, rows);
   std::printf("%s", engine::SweepTable(rows).c_str());
   std::printf("merged %zu trials from %zu folders into %s\n", rows.size(), o.dirs.size(),
@@ -187,10 +283,26 @@ void AddTrialsCommand(CLI::App& app) {
   AddSolverOption(cmd, &o->solver,
                   "NMPC backend, ipopt or structured (default: each scene's guidance.solver)");
   AddHumanOptions(cmd, &o->human, &o->keys);
-  cmd->add_option("--starts", o->sampling.count, "Start poses per scene")->capture_default_str();
-  cmd->add_option("--min-distance", o->sampling.min_exit_distance_m,
-                  "Least straight-line distance (m) from a start to the exit")
-      ->capture_default_str();
+  CLI::Option* starts = cmd->add_option("--starts", o->sampling.count,
+                                        "Start poses per scene, drawn over its free space")
+                            ->capture_default_str();
+  CLI::Option* distance =
+      cmd->add_option("--min-distance", o->sampling.min_exit_distance_m,
+                      "Least straight-line distance (m) from a start to the exit")
+          ->capture_default_str();
+  cmd->add_option("--repeat", o->repeat,
+                  "Instead of drawn starts: K seeded repeats of each scene's own start, each "
+                  "jittered and with its own furniture")
+      ->excludes(starts)
+      ->excludes(distance);
+  cmd->add_option("--messiness", o->messiness,
+                  "Comma-separated levels (zero, medium, high) to run each scene at (default: "
+                  "each scene's messiness)");
+  cmd->add_flag("--resume", o->resume,
+                "Keep the trials already in the output folder (finished, or in a sweep stopped "
+                "part-way) and run only the others");
+  cmd->add_option("--keys-dir", o->keys_dir,
+                  "With --human keys: each trial replays DIR/METHOD/SCENE-LEVEL-START.keys");
   cmd->add_option("--jobs,-j", o->jobs, "Worker processes (default: one per core)");
   cmd->add_option("--shard", o->shard, "Run only trial numbers t with t % N == I")
       ->capture_default_str();

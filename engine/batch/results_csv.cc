@@ -73,6 +73,12 @@ const Column kColumns[] = {
      [](const Cell& c, TrialRow* r) { r->trial = int(c.Integer()); }},
     {"scene", [](const TrialRow& r) { return r.scene; },
      [](const Cell& c, TrialRow* r) { r->scene = c.text(); }},
+    {"messiness", [](const TrialRow& r) { return std::string(ToString(r.messiness)); },
+     [](const Cell& c, TrialRow* r) {
+       if (!ParseMessiness(c.text(), &r->messiness)) {
+         c.Fail("unknown messiness '" + c.text() + "'");
+       }
+     }},
     {"method", [](const TrialRow& r) { return std::string(ToString(r.method)); },
      [](const Cell& c, TrialRow* r) {
        if (!ParseGuidanceMethod(c.text(), &r->method)) c.Fail("unknown method '" + c.text() + "'");

@@ -1,5 +1,6 @@
 #include "engine/batch/start_sampling.h"
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <random>
 #include <string>
@@ -17,6 +18,28 @@ std::uint64_t SplitMix64(std::uint64_t x) {
   x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
   x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
   return x ^ (x >> 31);
+}
+
+std::mt19937_64 StartRng(const Scene& scene, int index) {
+  return std::mt19937_64(SplitMix64(scene.sim.seed ^ SplitMix64(std::uint64_t(index) + 1)));
+}
+
+// Both poses clear of the inflated obstacles, in sight of each other, and
+// routed to the exit.
+bool Placeable(const Scene& scene, const WorldModel& model, const StartPose& pose) {
+  if (model.world->UavCollides(pose.human.position) ||
+      model.world->UavCollides(pose.uav.position) ||
+      !model.world->LineOfSight(pose.human.position, pose.uav.position)) {
+    return false;
+  }
+  Scene routed = TrialScene(scene, pose, scene.guidance.method, 0);
+  routed.human.model = HumanModel::kCone;  // the route's check needs no key file or images
+  try {
+    MakeTrialSetup(routed, model);
+  } catch (const SceneError&) {
+    return false;
+  }
+  return true;
 }
 
 }  // namespace
@@ -61,7 +84,7 @@ StartPose SampleStart(const Scene& scene, const WorldModel& model, const StartSa
     throw SceneError(where + "no free cell is " + std::to_string(sampling.min_exit_distance_m) +
                      " m or more from the exit");
   }
-  std::mt19937_64 rng(SplitMix64(scene.sim.seed ^ SplitMix64(std::uint64_t(index) + 1)));
+  std::mt19937_64 rng = StartRng(scene, index);
   std::uniform_int_distribution<size_t> pick(0, cells.size() - 1);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   for (int attempt = 0; attempt < 10000; ++attempt) {
@@ -72,20 +95,33 @@ StartPose SampleStart(const Scene& scene, const WorldModel& model, const StartSa
     const double angle = 2.0 * M_PI * unit(rng) - M_PI;
     const Eigen::Vector2d uav =
         human + sampling.gap_m * Eigen::Vector2d(std::cos(angle), std::sin(angle));
-    if ((human - scene.goal).norm() < sampling.min_exit_distance_m ||
-        model.world->UavCollides(human) || model.world->UavCollides(uav) ||
-        !model.world->LineOfSight(human, uav)) {
-      continue;
+    const StartPose pose{{human, angle}, {uav, angle}};
+    if ((human - scene.goal).norm() >= sampling.min_exit_distance_m &&
+        Placeable(scene, model, pose)) {
+      return pose;
     }
-    StartPose pose{{human, angle}, {uav, angle}};
-    try {  // both ends routed to the exit
-      MakeTrialSetup(TrialScene(scene, pose, scene.guidance.method, 0), model);
-    } catch (const SceneError&) {
-      continue;
-    }
-    return pose;
   }
   throw SceneError(where + "no start with the exit in reach found in 10000 draws");
+}
+
+StartPose JitterStart(const Scene& scene, const WorldModel& model, int index,
+                      const StartJitter& jitter) {
+  std::mt19937_64 rng = StartRng(scene, index);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const Eigen::Vector2d gap = scene.uav_start.position - scene.human_start.position;
+  for (int attempt = 0; attempt < 1000; ++attempt) {
+    const double r = jitter.radius_m * std::sqrt(unit(rng));  // uniform over the disc
+    const double direction = 2.0 * M_PI * unit(rng);
+    const double turn = jitter.yaw_deg * M_PI / 180.0 * (2.0 * unit(rng) - 1.0);
+    const Eigen::Vector2d human =
+        scene.human_start.position + r * Eigen::Vector2d(std::cos(direction), std::sin(direction));
+    const Eigen::Vector2d uav = human + Eigen::Rotation2Dd(turn) * gap;
+    const StartPose pose{{human, scene.human_start.yaw + turn}, {uav, scene.uav_start.yaw + turn}};
+    if (Placeable(scene, model, pose)) return pose;
+  }
+  throw SceneError(scene.file + ": repeat " + std::to_string(index) + ": no start within " +
+                   std::to_string(jitter.radius_m) +
+                   " m of the scene's with the exit in reach found in 1000 draws");
 }
 
 }  // namespace evacsim::engine

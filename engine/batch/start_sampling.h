@@ -1,6 +1,7 @@
 // The start poses of a sweep's trials: drawn per scene and start index from
 // the scene's seed alone, so that a shard draws the same starts as the whole
-// sweep.
+// sweep. Either over the whole free space (Table I) or about the scene's own
+// start (the repeats of Table II and the L-corridor).
 #pragma once
 
 #include <cstdint>
@@ -36,6 +37,20 @@ struct StartSampling {
 // found in 10 000 draws.
 StartPose SampleStart(const Scene& scene, const WorldModel& model, const StartSampling& sampling,
                       int index);
+
+// How far a repeat moves the scene's own start: the person and the UAV,
+// together, by up to radius_m and turned about the person by up to yaw_deg.
+struct StartJitter {
+  double radius_m = 0.5;
+  double yaw_deg = 10.0;
+};
+
+// Repeat `index` of the scene's own start, drawn from the scene's seed and
+// the index. Both poses are outside the inflated obstacles, the UAV in the
+// person's sight, and the exit in reach from both. Throws SceneError if no
+// such pose is found in 1000 draws.
+StartPose JitterStart(const Scene& scene, const WorldModel& model, int index,
+                      const StartJitter& jitter = {});
 
 // The scene with the start poses, method and seed of one trial.
 Scene TrialScene(const Scene& scene, const StartPose& start, GuidanceMethod method,

@@ -3,13 +3,17 @@
 #include <algorithm>
 #include <map>
 #include <memory>
+#include <set>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 #include <utility>
 
 #include "engine/batch/results_csv.h"
+#include "engine/batch/run_folder.h"
 #include "engine/batch/validate_option.h"
 #include "engine/common/worker_pool.h"
+#include "engine/humans/key_script.h"
 #include "engine/recording/rendered_sight.h"
 #include "engine/scene/trial_builder.h"
 #include "engine/sim/trial_human.h"
@@ -17,7 +21,8 @@
 namespace evacsim::engine {
 
 void SweepOptions::Validate() const {
-  sampling.Validate();
+  if (repeat == 0) sampling.Validate();
+  CheckOption("repeat", repeat, repeat >= 0);
   if (methods.empty()) throw std::invalid_argument("no method to run");
   CheckOption("jobs", jobs, jobs >= 1);
   CheckOption("shards", shards, shards >= 1);
@@ -27,91 +32,252 @@ void SweepOptions::Validate() const {
   }
 }
 
+Scene CellScene(const Scene& scene, Messiness level, int repeat) {
+  Scene s = scene;
+  s.messiness = level;
+  if (repeat >= 0) s.sim.seed = TrialSeed(scene, repeat);
+  return s;
+}
+
+namespace {
+
+// A world a sweep flies in: a scene at a level, with the furniture of a seed
+// (0 where no furniture is placed).
+using WorldKey = std::tuple<int, Messiness, std::uint64_t>;
+
+// One trial: its row's identity, and the scene as its world was built.
+struct Job {
+  TrialRow row;  // without the summary
+  Scene level;   // the scene at the trial's level (and, repeating, its seed)
+  WorldKey world;
+};
+
+std::vector<Messiness> Levels(const Scene& scene, const SweepOptions& options) {
+  return options.messiness.empty() ? std::vector<Messiness>{scene.messiness} : options.messiness;
+}
+
+WorldKey KeyOf(int scene_index, const Scene& level) {
+  const bool furnished = level.world.furniture_line != 0 && level.messiness != Messiness::kZero;
+  return {scene_index, level.messiness, furnished ? level.sim.seed : 0};
+}
+
+// Trial t of the whole sweep: scenes, then levels, then starts, then methods.
+Job JobOf(const std::vector<Scene>& scenes, const SweepOptions& options, int scene_index, int trial,
+          int first_trial) {
+  const Scene& base = scenes[scene_index];
+  const int methods = int(options.methods.size());
+  const int k = trial - first_trial;
+  const int starts = options.StartsPerLevel();
+  Job job;
+  job.row.trial = trial;
+  job.row.scene = base.file;
+  job.row.messiness = Levels(base, options)[k / methods / starts];
+  job.row.method = options.methods[k % methods];
+  job.row.solver = base.guidance.solver;
+  job.row.start = k / methods % starts;
+  job.row.seed = TrialSeed(base, job.row.start);
+  job.level = CellScene(base, job.row.messiness, options.repeat > 0 ? job.row.start : -1);
+  job.world = KeyOf(scene_index, job.level);
+  return job;
+}
+
+// The shard's jobs, in trial order.
+std::vector<Job> ShardJobs(const std::vector<Scene>& scenes, const SweepOptions& options) {
+  std::vector<Job> jobs;
+  int first = 0;
+  for (int s = 0; s < int(scenes.size()); ++s) {
+    const int per_scene = int(Levels(scenes[s], options).size()) * options.StartsPerLevel() *
+                          int(options.methods.size());
+    for (int t = first; t < first + per_scene; ++t) {
+      if (t % options.shards == options.shard) jobs.push_back(JobOf(scenes, options, s, t, first));
+    }
+    first += per_scene;
+  }
+  return jobs;
+}
+
+// Every world the jobs fly in, the scenes' own (`models`) reused.
+std::map<WorldKey, WorldModel> BuildWorlds(const std::vector<Scene>& scenes,
+                                           const std::vector<Job>& jobs,
+                                           std::vector<WorldModel> models) {
+  std::map<WorldKey, WorldModel> worlds;
+  for (int s = 0; s < int(models.size()); ++s) worlds[KeyOf(s, scenes[s])] = std::move(models[s]);
+  std::set<WorldKey> used;
+  for (const Job& job : jobs) {
+    used.insert(job.world);
+    if (!worlds.count(job.world)) worlds[job.world] = BuildWorldModel(job.level);
+  }
+  for (auto it = worlds.begin(); it != worlds.end();) {
+    it = used.count(it->first) ? std::next(it) : worlds.erase(it);
+  }
+  return worlds;
+}
+
+// Each (world, start) once, before any trial runs: its methods are
+// consecutive jobs and share it, and a start that cannot be placed fails
+// the sweep at once.
+void PlaceStarts(const SweepOptions& options, const std::map<WorldKey, WorldModel>& worlds,
+                 std::vector<Job>* jobs) {
+  for (size_t i = 0; i < jobs->size(); ++i) {
+    Job& job = (*jobs)[i];
+    const Job* previous = i > 0 ? &(*jobs)[i - 1] : nullptr;
+    if (previous && previous->world == job.world && previous->row.start == job.row.start) {
+      job.row.pose = previous->row.pose;
+    } else {
+      const WorldModel& model = worlds.at(job.world);
+      job.row.pose = options.repeat > 0
+                         ? JitterStart(job.level, model, job.row.start)
+                         : SampleStart(job.level, model, options.sampling, job.row.start);
+    }
+    job.row.exit_distance_m = (job.row.pose.human.position - job.level.goal).norm();
+  }
+}
+
+bool SameTrial(const TrialRow& a, const TrialRow& b) {
+  return a.trial == b.trial && a.scene == b.scene && a.messiness == b.messiness &&
+         a.start == b.start && a.seed == b.seed && a.method == b.method;
+}
+
+std::string Describe(const TrialRow& r) {
+  return r.scene + " " + ToString(r.messiness) + " start " + std::to_string(r.start) + " " +
+         ToString(r.method);
+}
+
+// The finished rows by job index; throws where one is not this shard's.
+std::map<size_t, TrialRow> MatchFinished(const std::vector<Job>& jobs,
+                                         const std::vector<TrialRow>& finished) {
+  std::map<int, size_t> index;
+  for (size_t i = 0; i < jobs.size(); ++i) index[jobs[i].row.trial] = i;
+  std::map<size_t, TrialRow> matched;
+  for (const TrialRow& r : finished) {
+    const auto it = index.find(r.trial);
+    if (it == index.end() || !SameTrial(r, jobs[it->second].row)) {
+      throw std::runtime_error(
+          "trial " + std::to_string(r.trial) + " (" + Describe(r) + ") is not this sweep's " +
+          (it == index.end() ? std::string("(no such trial in this shard)")
+                             : "(here it is " + Describe(jobs[it->second].row) + ")") +
+          "; resume with the same scenes and options, or use another --out");
+    }
+    matched[it->second] = r;
+  }
+  return matched;
+}
+
+// Each key file the trials to run replay, read before any trial runs.
+void CheckKeyFiles(const SweepOptions& options, const std::vector<Job>& jobs,
+                   const std::map<size_t, TrialRow>& finished) {
+  if (options.keys_dir.empty()) return;
+  for (size_t i = 0; i < jobs.size(); ++i) {
+    if (finished.count(i)) continue;
+    const std::filesystem::path file = options.keys_dir / KeyFile(jobs[i].row);
+    if (!std::filesystem::is_regular_file(file)) {
+      throw SceneError(file.string() + ": no key file for trial " +
+                       std::to_string(jobs[i].row.trial) + " (" + Describe(jobs[i].row) + ")");
+    }
+    ReadKeyScript(file);
+  }
+}
+
+void CheckRunFolderNames(const std::vector<Scene>& scenes) {
+  std::map<std::string, std::string> stems;
+  for (const Scene& s : scenes) {
+    const std::string stem = std::filesystem::path(s.file).stem().string();
+    const auto [it, fresh] = stems.emplace(stem, s.file);
+    if (!fresh) {
+      throw std::invalid_argument("scenes " + it->second + " and " + s.file + " share the name '" +
+                                  stem + "': their run folders would clash");
+    }
+  }
+}
+
+// Runs the jobs' trials, each person who looks at images through a renderer
+// of the job's world (one at a time: the jobs come world by world).
+class JobRunner {
+ public:
+  JobRunner(const SweepOptions& options, const std::map<WorldKey, WorldModel>& worlds)
+      : options_(options), worlds_(worlds) {}
+
+  TrialRow Run(const Job& job) {
+    TrialRow row = job.row;
+    Scene scene = TrialScene(job.level, row.pose, row.method, row.seed);
+    if (!options_.keys_dir.empty()) {
+      scene.human.keys_file = std::filesystem::absolute(options_.keys_dir / KeyFile(row)).string();
+    }
+    const WorldModel& model = worlds_.at(job.world);
+    const TrialSetup setup = MakeTrialSetup(scene, model);
+    if (LooksAtImages(setup) && (!renderer_ || renderer_world_ != job.world)) {
+      renderer_.reset();
+      renderer_ = std::make_unique<TrialRenderer>(model, scene.render);
+      renderer_world_ = job.world;
+    }
+    const std::unique_ptr<RenderedSight> sight = SightFor(setup, renderer_.get());
+    const TrialResult result = RunSetupTrial(setup, sight.get());
+    row.summary = Summarize(setup, result);
+    if (!options_.runs_dir.empty()) {
+      WriteRunFolder(options_.runs_dir, row, result.steps, setup.config.dt_s);
+    }
+    return row;
+  }
+
+ private:
+  const SweepOptions& options_;
+  const std::map<WorldKey, WorldModel>& worlds_;
+  std::unique_ptr<TrialRenderer> renderer_;
+  WorldKey renderer_world_;
+};
+
+}  // namespace
+
 std::vector<TrialRow> RunSweep(const std::vector<Scene>& scenes, const SweepOptions& options,
                                const SweepProgress& progress, std::vector<WorldModel> models) {
   options.Validate();
   if (!models.empty() && models.size() != scenes.size()) {
     throw std::invalid_argument("RunSweep: one world model per scene");
   }
-  const int per_scene = options.sampling.count * int(options.methods.size());
-  // The shard's trials, their scenes' worlds built once.
-  struct Job {
-    int trial, scene, start;
-    GuidanceMethod method;
-  };
-  std::vector<Job> jobs;
-  const bool build = models.empty();
-  if (build) models.resize(scenes.size());
-  for (int s = 0; s < int(scenes.size()); ++s) {
-    for (int k = 0; k < per_scene; ++k) {
-      const int trial = s * per_scene + k;
-      if (trial % options.shards != options.shard) continue;
-      jobs.push_back(
-          {trial, s, k / int(options.methods.size()), options.methods[k % options.methods.size()]});
-    }
-    if (build && !jobs.empty() && jobs.back().scene == s) models[s] = BuildWorldModel(scenes[s]);
-  }
-  // Each start once, before any trial runs: its methods are consecutive jobs
-  // and share it, and a start that cannot be placed fails the sweep at once.
-  std::vector<StartPose> poses(jobs.size());
-  for (size_t i = 0; i < jobs.size(); ++i) {
-    const Job& job = jobs[i];
-    const bool same = i > 0 && jobs[i - 1].scene == job.scene && jobs[i - 1].start == job.start;
-    poses[i] = same
-                   ? poses[i - 1]
-                   : SampleStart(scenes[job.scene], models[job.scene], options.sampling, job.start);
-  }
+  if (!options.runs_dir.empty()) CheckRunFolderNames(scenes);
+  std::vector<Job> jobs = ShardJobs(scenes, options);
+  const std::map<size_t, TrialRow> finished = MatchFinished(jobs, options.finished);
+  CheckKeyFiles(options, jobs, finished);
+  const std::map<WorldKey, WorldModel> worlds = BuildWorlds(scenes, jobs, std::move(models));
+  PlaceStarts(options, worlds, &jobs);
 
+  std::vector<TrialRow> rows(jobs.size());
+  std::vector<size_t> to_run;
+  for (size_t i = 0; i < jobs.size(); ++i) {
+    const auto it = finished.find(i);
+    if (it != finished.end()) {
+      rows[i] = it->second;
+    } else {
+      to_run.push_back(i);
+    }
+  }
   // Workers are processes, not threads: Debian's sequential MUMPS keeps its
   // state in Fortran module variables, and two Ipopt solves in one process
   // at once corrupt it ("Attempt to DEALLOCATE unallocated"). Each worker
   // claims the next trial from a counter in shared memory and sends each
-  // finished row back as a results.csv line.
-  std::vector<TrialRow> rows(jobs.size());
-  // A person who looks at images needs a GL context: each process makes its
-  // own (a worker after its fork), one renderer per scene.
-  std::map<int, std::unique_ptr<TrialRenderer>> renderers;
-  const auto run_job = [&](size_t i) {
-    const Job& job = jobs[i];
-    const Scene& base = scenes[job.scene];
-    TrialRow row;
-    row.trial = job.trial;
-    row.scene = base.file;
-    row.method = job.method;
-    row.solver = base.guidance.solver;
-    row.start = job.start;
-    row.seed = TrialSeed(base, job.start);
-    row.pose = poses[i];
-    row.exit_distance_m = (row.pose.human.position - base.goal).norm();
-    const Scene scene = TrialScene(base, row.pose, job.method, row.seed);
-    const TrialSetup setup = MakeTrialSetup(scene, models[job.scene]);
-    std::unique_ptr<TrialRenderer>& renderer = renderers[job.scene];
-    if (LooksAtImages(setup) && !renderer) {
-      renderer = std::make_unique<TrialRenderer>(setup, scene.render);
-    }
-    const std::unique_ptr<RenderedSight> sight = SightFor(setup, renderer.get());
-    row.summary = Summarize(setup, RunSetupTrial(setup, sight.get()));
-    return row;
-  };
-  const int workers = std::min<int>(options.jobs, int(jobs.size()));
+  // finished row back as a results.csv line. A person who looks at images
+  // needs a GL context: each process makes its own (a worker after its fork).
+  JobRunner runner(options, worlds);
+  const int total = int(to_run.size());
+  const int workers = std::min<int>(options.jobs, total);
   if (workers <= 1) {
-    for (size_t i = 0; i < jobs.size(); ++i) {
-      rows[i] = run_job(i);
-      if (progress) progress(rows[i], int(i) + 1, int(jobs.size()));
+    for (int n = 0; n < total; ++n) {
+      rows[to_run[n]] = runner.Run(jobs[to_run[n]]);
+      if (progress) progress(rows[to_run[n]], n + 1, total);
     }
     return rows;
   }
-  WorkerPool pool(workers, jobs.size(), [&](size_t i) {
-    std::string csv = ResultsCsv({run_job(i)});
+  WorkerPool pool(workers, to_run.size(), [&](size_t n) {
+    std::string csv = ResultsCsv({runner.Run(jobs[to_run[n]])});
     csv.pop_back();                                                   // its newline
-    return std::to_string(i) + " " + csv.substr(csv.find('\n') + 1);  // the row, no header
+    return std::to_string(n) + " " + csv.substr(csv.find('\n') + 1);  // the row, no header
   });
   int done = 0;
   for (std::string line; pool.Next(&line);) {
     const size_t space = line.find(' ');
-    const size_t i = std::stoul(line.substr(0, space));
+    const size_t i = to_run[std::stoul(line.substr(0, space))];
     rows[i] = ParseResultsCsv(ResultsCsv({}) + line.substr(space + 1), "worker")[0];
-    if (progress) progress(rows[i], ++done, int(jobs.size()));
+    if (progress) progress(rows[i], ++done, total);
   }
   return rows;
 }

@@ -21,5 +21,6 @@ evacsim_test_labels(app_tests
     MeshCli.RunGuidesThePersonAcrossTheCampusAtMediumMessiness
     MeshCli.BenchWorldPrintsItsFiguresAsJson
     MeshCli.MapDrawsTheFlattenedCampusAndHighMessinessClosesTwoPathways
+    MeshCli.TrialsAtTwoLevelsFillThePapersTableII
     RenderCli.FramesPerViewAndAVideoOfThem
     RenderPlayCli.AScriptedSessionRecordsKeysWhoseReplayWalksTheSameTrajectory)

@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -106,7 +107,7 @@ nlohmann::json LastJson(const Output& o) {
   return nlohmann::json::parse(lines.back(), nullptr, /*allow_exceptions=*/false);
 }
 
-const std::vector<std::string> kSweepFiles = {"results.csv", "summary.json", "table.md"};
+const std::vector<std::string> kSweepFiles = {"results.csv", "runs", "summary.json", "table.md"};
 
 // Checks a finished `evacsim trials` run of `trials` trials on `jobs` workers.
 void ExpectFinishedTrials(const Output& o, const fs::path& out, int trials, int jobs,
@@ -123,7 +124,7 @@ void ExpectFinishedTrials(const Output& o, const fs::path& out, int trials, int 
   for (int k = 0; k < trials; ++k) {
     EXPECT_THAT(err[k], StartsWith("trials: " + std::to_string(k + 1) + "/" +
                                    std::to_string(trials) + " "));
-    EXPECT_THAT(err[k], HasSubstr("tiny.yaml start "));
+    EXPECT_THAT(err[k], HasSubstr("tiny.yaml zero start "));
     EXPECT_THAT(err[k], HasSubstr("eta "));
   }
   // The table, then the last line of stdout: JSON.
@@ -164,7 +165,7 @@ TEST(TrialsCli, WorkersAndMergedShardsGiveTheSingleRunsFiles) {
   const std::string csv_a = ReadText(a / "results.csv");
   EXPECT_EQ(TrialNumbers(csv_a), (std::vector<int>{0, 1, 2, 3, 4, 5}));
   EXPECT_EQ(Lines(csv_a)[0],
-            "trial,scene,method,start,seed,human_x,human_y,human_yaw,uav_x,uav_y,uav_yaw,"
+            "trial,scene,messiness,method,start,seed,human_x,human_y,human_yaw,uav_x,uav_y,uav_yaw,"
             "exit_distance_m,reached,tmt_s,attention_rate,collisions,geodesic_m,tmt_ratio,"
             "mpc_median_ms,mpc_p95_ms,steps,solves,fallbacks,brakes,regrown,held_pairs,relaxed,"
             "forward_out_of_reach,stalled,solver,solver_fallbacks,deadlock_breaks");
@@ -252,6 +253,78 @@ TEST(TrialsCli, SolverFlagOverridesTheScenesSolver) {
   EXPECT_EQ(summary[0].at("solver_fallbacks"), std::stoi(row[row.size() - 2]));
   EXPECT_EQ(summary[0].at("deadlock_breaks"), std::stoi(row.back()));
   EXPECT_EQ(summary[0].at("success_rate"), 1.0);
+}
+
+// --repeat: the scene's own start, jittered, per repeat; one run folder per
+// trial under runs/METHOD, which analyze takes as a group.
+TEST(TrialsCli, RepeatsWriteARunFolderPerTrialThatAnalyzeReads) {
+  const TempDir dir;
+  const fs::path scene = WriteTinyScene(dir), out = dir / "out";
+  const Output o = Evacsim("trials " + Quote(scene) +
+                           " --repeat 3 --methods context,no-context --jobs 2 --out " + Quote(out));
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  EXPECT_THAT(Lines(o.err)[0], HasSubstr("messiness the scenes', 3 repeats"));
+  EXPECT_EQ(ListDir(out), kSweepFiles);
+  EXPECT_EQ(ListDir(out / "runs"), (std::vector<std::string>{"context", "no-context"}));
+  EXPECT_EQ(ListDir(out / "runs" / "context"),
+            (std::vector<std::string>{"tiny-zero-0", "tiny-zero-1", "tiny-zero-2"}));
+  const std::vector<std::string> lines = Lines(ReadText(out / "results.csv"));
+  ASSERT_EQ(lines.size(), 7u);
+  for (size_t i = 1; i < lines.size(); ++i) {
+    const std::vector<std::string> f = Fields(lines[i]);
+    EXPECT_EQ(f[2], "zero");
+    EXPECT_EQ(f[4], std::to_string((i - 1) / 2));  // the repeat
+    // Within 0.5 m of the scene's start, (-2, 0).
+    EXPECT_LE(std::hypot(std::stod(f[6]) + 2.0, std::stod(f[7])), 0.5 + 1e-9) << lines[i];
+  }
+  const Output a = Evacsim("analyze --group ctx=" + Quote(out / "runs" / "context") +
+                           " --group noctx=" + Quote(out / "runs" / "no-context") + " --out " +
+                           Quote(dir / "stats"));
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  const nlohmann::json stats = nlohmann::json::parse(ReadText(dir / "stats" / "stats.json"));
+  EXPECT_EQ(stats.at("groups").at("ctx").at("runs").size(), 3u);
+  EXPECT_EQ(stats.at("groups").at("noctx").at("frechet_m").at("values").size(), 3u);
+}
+
+// A sweep stopped part-way: its journal and run folders stay, and --resume
+// runs only the trials not in them, giving the whole sweep's files.
+TEST(TrialsCli, ResumeRunsOnlyTheTrialsAStoppedSweepHadNotFinished) {
+  const TempDir dir;
+  const fs::path scene = WriteTinyScene(dir), whole = dir / "whole", out = dir / "out";
+  const Output full = Evacsim(TrialsArgs(scene, "--jobs 1", whole));
+  ASSERT_EQ(full.exit_code, 0) << full.err;
+  // What a sweep killed after its first 4 trials leaves: 4 journal rows (the
+  // fifth torn) and their run folders.
+  const std::vector<std::string> rows = Lines(ReadText(whole / "results.csv"));
+  std::string journal = rows[0] + "\n";
+  for (int i = 1; i <= 4; ++i) journal += rows[i] + "\n";
+  fs::create_directories(out / "runs.partial");
+  WriteText(out / "results.partial.csv", journal + rows[5].substr(0, 12));
+  for (const char* run : {"context/tiny-zero-0", "no-context/tiny-zero-0", "hand-off/tiny-zero-0",
+                          "context/tiny-zero-1"}) {  // trials 0-3
+    fs::create_directories((out / "runs.partial" / run).parent_path());
+    fs::copy(whole / "runs" / run, out / "runs.partial" / run, fs::copy_options::recursive);
+  }
+  const Output resumed = Evacsim(TrialsArgs(scene, "--jobs 2 --resume", out));
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  const std::vector<std::string> err = Lines(resumed.err);
+  EXPECT_THAT(err[0], HasSubstr("resuming after 4 finished trials"));
+  ASSERT_EQ(err.size(), 3u) << resumed.err;  // trials 4 and 5 only
+  EXPECT_THAT(err[1], StartsWith("trials: 1/2 "));
+  EXPECT_EQ(ListDir(out), kSweepFiles);  // the journal gone
+  EXPECT_EQ(WithoutTiming(ReadText(out / "results.csv")),
+            WithoutTiming(ReadText(whole / "results.csv")));
+  EXPECT_EQ(ReadText(out / "summary.json"), ReadText(whole / "summary.json"));
+  for (const char* method : {"context", "no-context", "hand-off"}) {
+    EXPECT_EQ(ListDir(out / "runs" / method), ListDir(whole / "runs" / method)) << method;
+  }
+  // Resuming a finished sweep runs nothing and keeps its files.
+  const Output again = Evacsim(TrialsArgs(scene, "--jobs 2 --resume", out));
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(Lines(again.err).size(), 1u) << again.err;
+  EXPECT_EQ(WithoutTiming(ReadText(out / "results.csv")),
+            WithoutTiming(ReadText(whole / "results.csv")));
+  EXPECT_EQ(ListDir(out / "runs" / "context"), ListDir(whole / "runs" / "context"));
 }
 
 // ---------------------------------------------------------------- bad input
@@ -368,17 +441,47 @@ TEST(TrialsCliBadInput, BadSolver) {
       {bad.string() + ":5: 'guidance.solver' must be ipopt or structured (got 'foo')"});
 }
 
+std::string TwoRowCsv();
+
+TEST(TrialsCliBadInput, BadMessinessRepeatResumeAndKeys) {
+  const TempDir dir;
+  const fs::path scene = WriteTinyScene(dir), out = dir / "out";
+  ExpectFailsCleanly(TrialsArgs(scene, "--messiness medium", out), out,
+                     {scene.string() + ": --messiness medium needs world.furniture"});
+  ExpectFailsCleanly(TrialsArgs(scene, "--messiness zero,messy", out), out,
+                     {"--messiness", "'messy'", "zero, medium or high"});
+  ExpectFailsCleanly(TrialsArgs(scene, "--messiness zero,zero", out), out, {"twice"});
+  ExpectFailsCleanly("trials " + Quote(scene) + " --repeat 2 --starts 3 --out " + Quote(out), out,
+                     {"--repeat", "--starts"});
+  ExpectFailsCleanly("trials " + Quote(scene) + " --repeat -2 --out " + Quote(out), out,
+                     {"repeat"});
+  ExpectFailsCleanly(TrialsArgs(scene, "--keys-dir " + Quote(dir.path()), out), out,
+                     {"--keys-dir needs the key-file person (--human keys)"});
+  ExpectFailsCleanly(TrialsArgs(scene, "--human keys --keys-dir " + Quote(dir / "nokeys"), out),
+                     out, {"nokeys/context/tiny-zero-0.keys: no key file for trial 0"},
+                     /*out_may_exist=*/true);
+  // --resume over another sweep's journal: refused, the journal kept.
+  fs::create_directories(out);
+  const std::string other = TwoRowCsv();
+  WriteText(out / "results.partial.csv", other);
+  const Output o = Evacsim(TrialsArgs(scene, "--resume", out));
+  EXPECT_NE(o.exit_code, 0);
+  EXPECT_THAT(o.err, HasSubstr("trial 0 (s.yaml zero start 0 context) is not this sweep's"));
+  EXPECT_EQ(ReadText(out / "results.partial.csv"), other);
+}
+
 // A results.csv with the header and two made-up rows.
 std::string TwoRowCsv() {
   const std::string header =
-      "trial,scene,method,start,seed,human_x,human_y,human_yaw,uav_x,uav_y,uav_yaw,"
+      "trial,scene,messiness,method,start,seed,human_x,human_y,human_yaw,uav_x,uav_y,uav_yaw,"
       "exit_distance_m,reached,tmt_s,attention_rate,collisions,geodesic_m,tmt_ratio,"
       "mpc_median_ms,mpc_p95_ms,steps,solves,fallbacks,brakes,regrown,held_pairs,relaxed,"
       "forward_out_of_reach,stalled,solver,solver_fallbacks,deadlock_breaks\n";
   return header +
-         "0,s.yaml,context,0,11,-5,1,0,-3.5,1,0,8,1,7.3,1,0,8.2,0.89,6.9,9.7,73,73,0,0,0,0,0,0,"
+         "0,s.yaml,zero,context,0,11,-5,1,0,-3.5,1,0,8,1,7.3,1,0,8.2,0.89,6.9,9.7,73,73,0,0,0,0,0,"
+         "0,"
          "0,structured,2,1\n"
-         "1,s.yaml,hand-off,0,11,-5,1,0,-3.5,1,0,8,1,9.5,,0,8.2,1.15,0,0,95,0,0,0,0,0,0,0,0,"
+         "1,s.yaml,zero,hand-off,0,11,-5,1,0,-3.5,1,0,8,1,9.5,,0,8.2,1.15,0,0,95,0,0,0,0,0,0,0,0,"
          "structured,0,0\n";
 }
 
@@ -440,9 +543,9 @@ TEST(TrialsCliBadInput, MergeOfAMalformedResultsCsv) {
       "merge " + Quote(dir / "good") + " " + Quote(dir / "bad") + " --out " + Quote(dir / "m"),
       dir / "m", {bad.string() + ":3: ", "tmt_s", "'9.5s'"});
   // A short row, and a file that is not a results.csv at all.
-  WriteText(bad, TwoRowCsv() + "4,s.yaml,context,1\n");
+  WriteText(bad, TwoRowCsv() + "4,s.yaml,zero,context,1\n");
   ExpectFailsCleanly("merge " + Quote(dir / "bad") + " --out " + Quote(dir / "m"), dir / "m",
-                     {bad.string() + ":4: ", "expected 32 fields, got 4"});
+                     {bad.string() + ":4: ", "expected 33 fields, got 5"});
   WriteText(bad, "t,x,y\n1,2,3\n");
   ExpectFailsCleanly("merge " + Quote(dir / "bad") + " --out " + Quote(dir / "m"), dir / "m",
                      {bad.string() + ":1: ", "not a results.csv"});

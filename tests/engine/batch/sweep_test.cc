@@ -26,6 +26,7 @@
 #include "engine/scene/scene.h"
 #include "engine/scene/trial_builder.h"
 #include "engine/sim/evaluation.h"
+#include "tests/engine/batch/sweep_rows.h"
 #include "tests/figures.h"
 
 namespace evacsim::engine {
@@ -33,23 +34,9 @@ namespace {
 
 using ::testing::EndsWith;
 using ::testing::HasSubstr;
+using ::testing::Not;
 using testing::RecordFigure;
 using ::testing::StartsWith;
-
-// A 12 x 6 m ellipse with the exit 3 m east of its centre: the far (west)
-// end is 9 m from the exit, so starts at least 5 m away exist, and a trial
-// takes a few simulated seconds.
-const char kTinyYaml[] =
-    "world: {ellipses: [{center: [0, 0], axes: [6, 3]}]}\n"
-    "goal: [3, 0]\n"
-    "start: {human: [-2, 0, 0], uav: [-0.5, 0, 0]}\n"
-    "sim: {max_time: 30, seed: 3}\n";
-
-Scene Tiny(std::uint64_t seed = 3) {
-  Scene s = ParseScene(kTinyYaml, "tiny.yaml");
-  s.sim.seed = seed;
-  return s;
-}
 
 const Scene& OpenArea() {
   static const Scene scene = LoadScene(std::string(EVACSIM_SOURCE_DIR) + "/scenes/open_area.yaml");
@@ -74,53 +61,6 @@ SweepOptions TinyOptions(int jobs, int shard = 0, int shards = 1) {
   o.shard = shard;
   o.shards = shards;
   return o;
-}
-
-void ExpectSamePose(const Pose2& a, const Pose2& b) {
-  EXPECT_EQ(a.position.x(), b.position.x());
-  EXPECT_EQ(a.position.y(), b.position.y());
-  EXPECT_EQ(a.yaw, b.yaw);
-}
-
-// Every field equal, bit for bit; the two measured solve times only when
-// `timing`.
-void ExpectSameRow(const TrialRow& a, const TrialRow& b, bool timing) {
-  SCOPED_TRACE("trial " + std::to_string(a.trial));
-  EXPECT_EQ(a.trial, b.trial);
-  EXPECT_EQ(a.scene, b.scene);
-  EXPECT_EQ(a.method, b.method);
-  EXPECT_EQ(a.solver, b.solver);
-  EXPECT_EQ(a.start, b.start);
-  EXPECT_EQ(a.seed, b.seed);
-  ExpectSamePose(a.pose.human, b.pose.human);
-  ExpectSamePose(a.pose.uav, b.pose.uav);
-  EXPECT_EQ(a.exit_distance_m, b.exit_distance_m);
-  const TrialSummary &s = a.summary, &t = b.summary;
-  EXPECT_EQ(s.reached, t.reached);
-  EXPECT_EQ(s.tmt_s, t.tmt_s);
-  EXPECT_EQ(s.attention_rate, t.attention_rate);
-  EXPECT_EQ(s.collisions, t.collisions);
-  EXPECT_EQ(s.geodesic_m, t.geodesic_m);
-  EXPECT_EQ(s.tmt_ratio, t.tmt_ratio);
-  if (timing) {
-    EXPECT_EQ(s.mpc_median_ms, t.mpc_median_ms);
-    EXPECT_EQ(s.mpc_p95_ms, t.mpc_p95_ms);
-  }
-  EXPECT_EQ(s.steps, t.steps);
-  EXPECT_EQ(s.solves, t.solves);
-  EXPECT_EQ(s.fallbacks, t.fallbacks);
-  EXPECT_EQ(s.brakes, t.brakes);
-  EXPECT_EQ(s.regrown, t.regrown);
-  EXPECT_EQ(s.held_pairs, t.held_pairs);
-  EXPECT_EQ(s.relaxed, t.relaxed);
-  EXPECT_EQ(s.forward_out_of_reach, t.forward_out_of_reach);
-  EXPECT_EQ(s.stalled, t.stalled);
-  EXPECT_EQ(s.solver_fallbacks, t.solver_fallbacks);
-}
-
-void ExpectSameRows(const std::vector<TrialRow>& a, const std::vector<TrialRow>& b, bool timing) {
-  ASSERT_EQ(a.size(), b.size());
-  for (size_t i = 0; i < a.size(); ++i) ExpectSameRow(a[i], b[i], timing);
 }
 
 // ------------------------------------------------------------------ starts
@@ -505,6 +445,7 @@ std::vector<TrialRow> HandMadeRows() {
   rows[2] = rows[0];
   rows[2].trial = 12;
   rows[2].scene = "maze with spaces.yaml";
+  rows[2].messiness = Messiness::kHigh;
   rows[2].method = GuidanceMethod::kNoContext;
   rows[2].summary.reached = false;
   rows[2].summary.stalled = true;
@@ -538,11 +479,12 @@ TEST(ResultsCsv, HasTheHeaderAndEmptyFieldsForWhatIsNotThere) {
   std::getline(in, handoff);
   std::getline(in, failed);
   EXPECT_EQ(header,
-            "trial,scene,method,start,seed,human_x,human_y,human_yaw,uav_x,uav_y,uav_yaw,"
+            "trial,scene,messiness,method,start,seed,human_x,human_y,human_yaw,uav_x,uav_y,uav_yaw,"
             "exit_distance_m,reached,tmt_s,attention_rate,collisions,geodesic_m,tmt_ratio,"
             "mpc_median_ms,mpc_p95_ms,steps,solves,fallbacks,brakes,regrown,held_pairs,relaxed,"
             "forward_out_of_reach,stalled,solver,solver_fallbacks,deadlock_breaks");
-  EXPECT_THAT(first, StartsWith("0,scenes/simple.yaml,context,0,9223372036854775807,0.1,"));
+  EXPECT_THAT(first, StartsWith("0,scenes/simple.yaml,zero,context,0,9223372036854775807,0.1,"));
+  EXPECT_THAT(failed, StartsWith("12,maze with spaces.yaml,high,no-context,"));
   EXPECT_THAT(first, EndsWith(",1404,1404,1,3,5,6,7,8,0,structured,4,0"));
   EXPECT_THAT(failed, EndsWith(",5,6,7,8,1,ipopt,0,0"));
   EXPECT_THAT(handoff, HasSubstr(",hand-off,"));
@@ -584,9 +526,9 @@ TEST(ResultsCsv, MalformedInputNamesTheFileAndLine) {
               StartsWith("shard/results.csv:1: not a results.csv"));
   // Line 3 (the second row) broken in turn.
   std::string short_row = lines[1].substr(0, lines[1].rfind(','));
-  EXPECT_EQ(ParseError(with_line3(short_row)), "shard/results.csv:3: expected 32 fields, got 31");
+  EXPECT_EQ(ParseError(with_line3(short_row)), "shard/results.csv:3: expected 33 fields, got 32");
   EXPECT_EQ(ParseError(with_line3(lines[1] + ",1")),
-            "shard/results.csv:3: expected 32 fields, got 33");
+            "shard/results.csv:3: expected 33 fields, got 34");
   std::string bad_number = lines[1];
   bad_number.replace(bad_number.find(",0.1,"), 5, ",0.1x,");
   EXPECT_EQ(ParseError(with_line3(bad_number)),
@@ -746,6 +688,40 @@ TEST(SweepTable, PutsOursBesideThePapersTableI) {
       {"forest", "no-context", "50.0 (84.5) | 50.0 (88.6) | 1.0 (570.6) | 1.0 (479.6)"},
   };
   for (const auto& p : paper) EXPECT_THAT(TableLine(all, p[0], p[1]), HasSubstr(p[2])) << p[0];
+  EXPECT_THAT(all, Not(HasSubstr("Table II")));  // no campus
+}
+
+TEST(SweepTable, PutsTheCampusLevelsBesideThePapersTableII) {
+  const GuidanceMethod ctx = GuidanceMethod::kContext, noc = GuidanceMethod::kNoContext;
+  std::vector<TrialRow> rows = {
+      Row("scenes/campus.yaml", ctx, true, 100.0, 0.9, 1.2, 110.0),
+      Row("scenes/campus.yaml", ctx, true, 120.0, 0.7, 1.4, 110.0),
+      Row("scenes/campus.yaml", noc, true, 90.0, 0.6, 1.1, 110.0),
+      Row("scenes/campus.yaml", ctx, false, 600.0, 0.2, std::nullopt, 110.0),
+      Row("scenes/campus.yaml", noc, true, 200.0, 0.5, 2.0, 110.0),
+  };
+  rows[3].messiness = rows[4].messiness = Messiness::kHigh;
+  const std::string t = SweepTable(rows);
+  // Table I's layout names the level of each group.
+  EXPECT_EQ(TableLine(t, "campus (zero)", "context"),
+            "| campus (zero) | context | 2 | 2/2 | 80.0 (-) | 80.0 (-) | 110.0 (-) | 110.0 (-) | "
+            "1.30 | 110.0 |");
+  EXPECT_THAT(TableLine(t, "campus (high)", "no-context"),
+              StartsWith("| campus (high) | no-context | 1 | 1/1 |"));
+  // Table II: mean TMT of the trials that reached the exit, the paper's beside.
+  EXPECT_THAT(t, HasSubstr("| | Zero messiness | Medium messiness | High messiness |\n"));
+  EXPECT_THAT(t, HasSubstr("| Without context | 90.0 (167.0) | - (269.2) | 200.0 (470.7) |\n"));
+  EXPECT_THAT(t, HasSubstr("| With context | 110.0 (188.7) | - (222.7) | - (321.2) |\n"));
+  // Per cell: trials, success, attention, TMT and tmt_ratio.
+  EXPECT_THAT(t, HasSubstr("| context | zero | 2 | 2/2 | 80.0 | 110.0 | 1.30 |\n"));
+  EXPECT_THAT(t, HasSubstr("| context | high | 1 | 0/1 | 20.0 | - | - |\n"));
+  EXPECT_THAT(t, Not(HasSubstr("| context | medium |")));  // no trial there
+  // summary.json groups by level too.
+  const nlohmann::ordered_json s = SweepSummary(rows);
+  ASSERT_EQ(s.size(), 4u);
+  EXPECT_EQ(s[2]["messiness"], "high");
+  EXPECT_EQ(s[2]["method"], "context");
+  EXPECT_EQ(s[0]["messiness"], "zero");
 }
 
 }  // namespace
