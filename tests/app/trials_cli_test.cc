@@ -284,6 +284,22 @@ TEST(TrialsCli, RepeatsWriteARunFolderPerTrialThatAnalyzeReads) {
   const nlohmann::json stats = nlohmann::json::parse(ReadText(dir / "stats" / "stats.json"));
   EXPECT_EQ(stats.at("groups").at("ctx").at("runs").size(), 3u);
   EXPECT_EQ(stats.at("groups").at("noctx").at("frechet_m").at("values").size(), 3u);
+  // As two shards merged: the same rows and run folders.
+  for (const char* shard : {"0", "1"}) {
+    const Output part = Evacsim("trials " + Quote(scene) +
+                                " --repeat 3 --methods context,no-context --jobs 1 --shard " +
+                                shard + "/2 --out " + Quote(dir / ("s" + std::string(shard))));
+    ASSERT_EQ(part.exit_code, 0) << part.err;
+  }
+  const Output merged = Evacsim("merge " + Quote(dir / "s0") + " " + Quote(dir / "s1") + " --out " +
+                                Quote(dir / "m"));
+  ASSERT_EQ(merged.exit_code, 0) << merged.err;
+  EXPECT_EQ(WithoutTiming(ReadText(dir / "m" / "results.csv")),
+            WithoutTiming(ReadText(out / "results.csv")));
+  for (const char* method : {"context", "no-context"}) {
+    EXPECT_EQ(ListDir(dir / "m" / "runs" / method), ListDir(out / "runs" / method));
+  }
+  EXPECT_EQ(ListDir(dir / "s0" / "runs"), (std::vector<std::string>{"context"}));  // even trials
 }
 
 // A sweep stopped part-way: its journal and run folders stay, and --resume
