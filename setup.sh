@@ -24,6 +24,9 @@ if [[ "$mode" == test ]]; then
   packages+=(ffmpeg)   # ffprobe: the CLI test counts the video's frames
   packages+=(python3)  # the asset generators, which a test reruns and compares
   packages+=(xvfb xauth xdotool)  # play's window: a virtual display (xvfb-run) and the keys sent to it
+  # The Slurm test (ctest -L slurm) starts its own munged, slurmctld and slurmd from
+  # these, on its own key, socket and ports; the packages' services are not used.
+  packages+=(slurm-wlm munge)
 fi
 missing=()
 for p in "${packages[@]}"; do

@@ -55,10 +55,12 @@ endfunction()
 # `integration` for closed loops, sweeps and the CLI (the binary's kind unless
 # listed under the other one), `slow` for the tests measured over 5 s (-j1),
 # `shared_data` for the tests of the suites whose name ends in SharedData,
-# which read ../shared/data (tests/shared_data.h), and `render` for those of
-# the suites whose name starts with Render, which draw off-screen images. Every test gets its labels
-# once, after the tests are listed; a pattern that matches no test is warned
-# about at each ctest run, so that a renamed test does not lose its label.
+# which read ../shared/data (tests/shared_data.h), `render` for those of the
+# suites whose name starts with Render, which draw off-screen images, and
+# `slurm` for those of the suites whose name starts with Slurm, which test the
+# batch scripts (app/slurm), some on a Slurm of their own. Every test gets its
+# labels once, after the tests are listed; a pattern that matches no test is
+# warned about at each ctest run, so that a renamed test does not lose its label.
 function(evacsim_test_labels name)
   cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "UNIT;INTEGRATION;SLOW")
   if(arg_UNPARSED_ARGUMENTS)
@@ -119,6 +121,9 @@ foreach(evacsim_test IN LISTS @name@_TESTS)
   endif()
   if(evacsim_test MATCHES "^([^./]*/)?Render[^./]*\\.")
     list(APPEND evacsim_labels render)
+  endif()
+  if(evacsim_test MATCHES "^([^./]*/)?Slurm[^./]*\\.")
+    list(APPEND evacsim_labels slurm)
   endif()
   set_tests_properties("${evacsim_test}" PROPERTIES LABELS "${evacsim_labels}")
 endforeach()

@@ -7,6 +7,7 @@ evacsim_test_binary(app_tests integration
   person_cli_test.cc
   play_cli_test.cc
   render_cli_test.cc
+  slurm_sweep_test.cc
   trials_cli_test.cc)
 add_dependencies(app_tests evacsim)
 target_link_libraries(app_tests PRIVATE
@@ -14,7 +15,9 @@ target_link_libraries(app_tests PRIVATE
   evacsim_common evacsim_guidance opencv_core opencv_imgcodecs nlohmann_json::nlohmann_json)
 
 # All integration: each runs the CLI. Slow: over 5 s in a -j1 run on the
-# quiet machine (bench mpc --compare: 15.0 s).
+# quiet machine (bench mpc --compare: 15.0 s; the Slurm sweep, its daemons
+# started and stopped: 12 s, the cancelled merge 7.6 s). The Slurm* suites are
+# labelled slurm too (tests/CMakeLists.txt).
 evacsim_test_labels(app_tests
   SLOW
     Cli.BenchMpcCompareReplaysTheLoopWithBothSolvers
@@ -22,4 +25,5 @@ evacsim_test_labels(app_tests
     MeshCli.BenchWorldPrintsItsFiguresAsJson
     MeshCli.MapDrawsTheFlattenedCampusAndHighMessinessClosesTwoPathways
     RenderCli.FramesPerViewAndAVideoOfThem
-    RenderPlayCli.AScriptedSessionRecordsKeysWhoseReplayWalksTheSameTrajectory)
+    RenderPlayCli.AScriptedSessionRecordsKeysWhoseReplayWalksTheSameTrajectory
+    SlurmSweep.*)

@@ -20,6 +20,7 @@
 #include "engine/sim/solver_kind.h"
 #include "guidance/mapping/occupancy_grid.h"
 #include "tests/app/run_evacsim.h"
+#include "tests/app/sweep_rows.h"
 #include "tests/grid_boxes.h"
 
 namespace {
@@ -29,11 +30,14 @@ using ::testing::HasSubstr;
 using ::testing::StartsWith;
 
 using evacsim::testing::Evacsim;
+using evacsim::testing::Fields;
 using evacsim::testing::Lines;
 using evacsim::testing::ListDir;
 using evacsim::testing::Output;
 using evacsim::testing::ReadText;
 using evacsim::testing::TempDir;
+using evacsim::testing::TrialNumbers;
+using evacsim::testing::WithoutTiming;
 
 std::string Quote(const fs::path& p) {
   return evacsim::testing::Quote(p.string());
@@ -57,46 +61,6 @@ fs::path WriteTinyScene(const TempDir& dir) {
 // `evacsim trials` on the tiny scene with 2 starts, 5 m from the exit.
 std::string TrialsArgs(const fs::path& scene, const std::string& more, const fs::path& out) {
   return "trials " + Quote(scene) + " --starts 2 --min-distance 5 " + more + " --out " + Quote(out);
-}
-
-// The fields of a CSV line (empty ones kept).
-std::vector<std::string> Fields(const std::string& line) {
-  std::vector<std::string> f(1);
-  for (char c : line) {
-    if (c == ',') {
-      f.emplace_back();
-    } else {
-      f.back() += c;
-    }
-  }
-  return f;
-}
-
-// results.csv without the two measured solve-time columns, which are wall
-// clock and differ between runs.
-std::string WithoutTiming(const std::string& csv) {
-  const std::vector<std::string> lines = Lines(csv);
-  if (lines.empty()) return "";
-  const std::vector<std::string> header = Fields(lines[0]);
-  std::string out;
-  for (const std::string& line : lines) {
-    const std::vector<std::string> f = Fields(line);
-    EXPECT_EQ(f.size(), header.size()) << line;
-    for (size_t i = 0; i < f.size() && i < header.size(); ++i) {
-      if (header[i] == "mpc_median_ms" || header[i] == "mpc_p95_ms") continue;
-      out += (i == 0 ? "" : ",") + f[i];
-    }
-    out += "\n";
-  }
-  return out;
-}
-
-// The trial numbers of a results.csv.
-std::vector<int> TrialNumbers(const std::string& csv) {
-  std::vector<int> trials;
-  const std::vector<std::string> lines = Lines(csv);
-  for (size_t i = 1; i < lines.size(); ++i) trials.push_back(std::stoi(Fields(lines[i])[0]));
-  return trials;
 }
 
 // The last line of stdout, as JSON.
