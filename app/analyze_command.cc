@@ -30,7 +30,10 @@ std::vector<std::filesystem::path> RunsAt(const std::filesystem::path& path) {
   if (!fs::is_directory(path) || fs::exists(path / "trajectory.csv")) return {path};
   std::vector<fs::path> runs;
   for (const fs::directory_entry& e : fs::directory_iterator(path)) {
-    if (e.is_directory() && fs::exists(e.path() / "trajectory.csv")) runs.push_back(e.path());
+    const bool hidden = e.path().filename().string().front() == '.';  // being built
+    if (!hidden && e.is_directory() && fs::exists(e.path() / "trajectory.csv")) {
+      runs.push_back(e.path());
+    }
   }
   std::sort(runs.begin(), runs.end());
   return runs.empty() ? std::vector<fs::path>{path} : runs;

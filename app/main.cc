@@ -21,10 +21,10 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
     if (app.get_subcommands().empty()) {
-      std::fprintf(
-          stderr,
-          "evacsim: a subcommand is required: run, trials, merge, map, render, video, play, analyze, bench "
-          "(see evacsim --help)\n");
+      std::fprintf(stderr,
+                   "evacsim: a subcommand is required: run, trials, merge, map, render, video, "
+                   "play, analyze, bench "
+                   "(see evacsim --help)\n");
       return 2;
     }
   } catch (const CLI::CallForHelp& e) {

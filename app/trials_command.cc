@@ -105,30 +105,50 @@ void CheckLevels(const engine::Scene& scene, const std::vector<engine::Messiness
 
 const char* const kJournal = "results.partial.csv";
 
-// --resume: the rows of the sweep that wrote `out` (results.csv) and of the
-// one stopped part-way there (the journal), each trial once.
-std::vector<engine::TrialRow> FinishedRows(const fs::path& out) {
-  std::vector<engine::TrialRow> rows;
+// What a sweep stopped part-way in `out` left, and what --resume keeps.
+struct Partials {
+  std::vector<engine::TrialRow> finished;
+  std::string source;         // the file they come from
+  bool from_results = false;  // a finished sweep's: journalled with the first new row
+};
+
+// Without --resume, a stopped sweep's journal is kept and the sweep refused,
+// so that nothing is lost by a forgotten flag. With it, the journal holds the
+// finished rows, or else a finished sweep's results.csv does.
+Partials ReadPartials(const fs::path& out, bool resume) {
   const fs::path results = out / "results.csv", journal = out / kJournal;
-  if (fs::exists(results)) {
-    rows = engine::ParseResultsCsv(engine::ReadFile(results, "results"), results.string());
-    engine::CopyRunFolders(out / engine::kRunsFolder, out / engine::kPartialRunsFolder, rows);
+  Partials p;
+  if (!resume) {
+    if (fs::exists(journal)) {
+      throw std::runtime_error(journal.string() +
+                               ": a sweep was stopped here; --resume continues it (or remove the "
+                               "file to start again)");
+    }
+    fs::remove_all(out / engine::kPartialRunsFolder);  // folders of no journalled row
+    return p;
   }
   if (fs::exists(journal)) {
+    p.source = journal.string();
     for (engine::TrialRow& r : engine::ReadRowJournal(journal)) {
-      const bool seen = std::any_of(rows.begin(), rows.end(),
+      const bool seen = std::any_of(p.finished.begin(), p.finished.end(),
                                     [&](const engine::TrialRow& o) { return o.trial == r.trial; });
-      if (!seen) rows.push_back(std::move(r));
+      if (!seen) p.finished.push_back(std::move(r));
     }
+  } else if (fs::exists(results)) {
+    p.source = results.string();
+    p.finished = engine::ParseResultsCsv(engine::ReadFile(results, "results"), p.source);
+    p.from_results = true;
+    fs::remove_all(out / engine::kPartialRunsFolder);
+    engine::CopyRunFolders(out / engine::kRunsFolder, out / engine::kPartialRunsFolder, p.finished);
   }
-  return rows;
+  return p;
 }
 
 void WriteSweep(const fs::path& dir, const std::vector<engine::TrialRow>& rows) {
   engine::WriteFileAtomically(dir / "results.csv", engine::ResultsCsv(rows));
   engine::WriteFileAtomically(dir / "summary.json", engine::SweepSummary(rows).dump(2) + "\n");
   engine::WriteFileAtomically(dir / "table.md", engine::SweepTable(rows));
-  engine::CommitRunFolders(dir);
+  engine::CommitRunFolders(dir, rows);
 }
 
 std::string Clock(double seconds) {
@@ -157,7 +177,7 @@ std::vector<engine::Scene> LoadScenes(const TrialsOptions& o, const engine::Swee
   return scenes;
 }
 
-void Trials(const TrialsOptions& o) {
+engine::SweepOptions SweepOptionsOf(const TrialsOptions& o) {
   engine::SweepOptions options;
   options.methods = ParseMethods(o.methods);
   options.messiness = ParseLevels(o.messiness);
@@ -166,53 +186,68 @@ void Trials(const TrialsOptions& o) {
   options.jobs = o.jobs > 0 ? o.jobs : std::max(1, int(std::thread::hardware_concurrency()));
   ParseShard(o.shard, &options);
   options.Validate();
-  std::vector<engine::WorldModel> models;
-  const std::vector<engine::Scene> scenes = LoadScenes(o, options, &models);
-  const fs::path out(o.out);
-  engine::EnsureWritableDirectory(out);  // before the sweep, not after it
-  options.runs_dir = out / engine::kPartialRunsFolder;
   if (!o.keys_dir.empty()) options.keys_dir = fs::absolute(o.keys_dir);
-  if (o.resume) {
-    options.finished = FinishedRows(out);
-  } else {  // what a sweep stopped here left
-    fs::remove_all(options.runs_dir);
-    fs::remove(out / kJournal);
-  }
+  options.runs_dir = fs::path(o.out) / engine::kPartialRunsFolder;
+  return options;
+}
+
+void PrintSettings(const TrialsOptions& o, const engine::SweepOptions& options,
+                   const std::vector<engine::Scene>& scenes) {
   std::string seeds;
   for (const engine::Scene& s : scenes) {
     seeds += (seeds.empty() ? "" : ", ") + s.file + " seed " + std::to_string(s.sim.seed) +
              " solver " + engine::ToString(s.guidance.solver) + " human " +
              engine::ToString(s.human.model);
   }
+  const std::string resuming =
+      o.resume ? ", resuming after " + std::to_string(options.finished.size()) + " finished trials"
+               : "";
   std::fprintf(
       stderr, "evacsim trials: %s; methods %s, messiness %s, %d %s, %d jobs, shard %s, out %s%s\n",
       seeds.c_str(), o.methods.c_str(), o.messiness.empty() ? "the scenes'" : o.messiness.c_str(),
       options.StartsPerLevel(), o.repeat > 0 ? "repeats" : "starts", options.jobs, o.shard.c_str(),
-      out.string().c_str(),
-      o.resume
-          ? (", resuming after " + std::to_string(options.finished.size()) + " finished trials")
-                .c_str()
-          : "");
-  engine::RowJournal journal(out / kJournal, o.resume);
+      o.out.c_str(), resuming.c_str());
+}
 
+void PrintProgress(const engine::TrialRow& row, int done, int total, int failed, double t) {
+  std::fprintf(stderr,
+               "trials: %d/%d (%d not reached) %s %s start %d %s: %s in %.1f s; elapsed %s, "
+               "eta %s\n",
+               done, total, failed, row.scene.c_str(), engine::ToString(row.messiness), row.start,
+               engine::ToString(row.method),
+               row.summary.reached   ? "reached"
+               : row.summary.stalled ? "stalled, not reached"
+                                     : "not reached",
+               row.summary.tmt_s, Clock(t).c_str(), Clock(t / done * (total - done)).c_str());
+}
+
+void Trials(const TrialsOptions& o) {
+  engine::SweepOptions options = SweepOptionsOf(o);
+  std::vector<engine::WorldModel> models;
+  const std::vector<engine::Scene> scenes = LoadScenes(o, options, &models);
+  const fs::path out(o.out);
+  engine::EnsureWritableDirectory(out);  // before the sweep, not after it
+  const Partials partials = ReadPartials(out, o.resume);
+  options.finished = partials.finished;
+  options.finished_source = partials.source;
+  PrintSettings(o, options, scenes);
+
+  engine::RowJournal journal(out / kJournal, /*keep=*/!partials.from_results);
+  bool journalled = !partials.from_results;
   const auto t0 = std::chrono::steady_clock::now();
   const auto elapsed = [&]() {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   };
-  int failed = 0;
+  int ran = 0, failed = 0;
   const auto progress = [&](const engine::TrialRow& row, int done, int total) {
+    if (!journalled) {  // a finished sweep resumed: its rows first
+      for (const engine::TrialRow& r : partials.finished) journal.Append(r);
+      journalled = true;
+    }
     journal.Append(row);
+    ++ran;
     failed += row.summary.reached ? 0 : 1;
-    const double t = elapsed();
-    std::fprintf(stderr,
-                 "trials: %d/%d (%d not reached) %s %s start %d %s: %s in %.1f s; elapsed %s, "
-                 "eta %s\n",
-                 done, total, failed, row.scene.c_str(), engine::ToString(row.messiness), row.start,
-                 engine::ToString(row.method),
-                 row.summary.reached   ? "reached"
-                 : row.summary.stalled ? "stalled, not reached"
-                                       : "not reached",
-                 row.summary.tmt_s, Clock(t).c_str(), Clock(t / done * (total - done)).c_str());
+    PrintProgress(row, done, total, failed, elapsed());
   };
   const std::vector<engine::TrialRow> rows =
       engine::RunSweep(scenes, options, progress, std::move(models));
@@ -223,11 +258,13 @@ void Trials(const TrialsOptions& o) {
   std::printf("wrote results.csv, summary.json, table.md and runs/ to %s\n", out.string().c_str());
   nlohmann::ordered_json j;
   j["trials"] = rows.size();
+  j["ran"] = ran;
   j["jobs"] = options.jobs;
   j["shard"] = o.shard;
   j["wall_s"] = wall;
-  j["trials_per_minute"] = wall > 0.0 ? 60.0 * double(rows.size()) / wall : 0.0;
-  j["not_reached"] = failed;
+  j["trials_per_minute"] = wall > 0.0 ? 60.0 * double(ran) / wall : 0.0;
+  j["not_reached"] = std::count_if(rows.begin(), rows.end(),
+                                   [](const engine::TrialRow& r) { return !r.summary.reached; });
   std::printf("%s\n", j.dump().c_str());
 }
 
@@ -277,15 +314,18 @@ void Merge(const MergeOptions& o) {
 void AddTrialsCommand(CLI::App& app) {
   auto o = std::make_shared<TrialsOptions>();
   CLI::App* cmd = app.add_subcommand(
-      "trials", "Run the Table I sweep: every method from K seeded starts of each scene");
+      "trials",
+      "Run a sweep (the paper's Tables I and II): every method from K seeded starts of each "
+      "scene at each messiness level");
   cmd->add_option("scenes", o->scenes, "Scene files (YAML)")->required();
   cmd->add_option("--methods", o->methods, "Comma-separated methods")->capture_default_str();
   AddSolverOption(cmd, &o->solver,
                   "NMPC backend, ipopt or structured (default: each scene's guidance.solver)");
   AddHumanOptions(cmd, &o->human, &o->keys);
-  CLI::Option* starts = cmd->add_option("--starts", o->sampling.count,
-                                        "Start poses per scene, drawn over its free space")
-                            ->capture_default_str();
+  CLI::Option* starts =
+      cmd->add_option("--starts", o->sampling.count,
+                      "Start poses per scene and level, drawn over its free space")
+          ->capture_default_str();
   CLI::Option* distance =
       cmd->add_option("--min-distance", o->sampling.min_exit_distance_m,
                       "Least straight-line distance (m) from a start to the exit")

@@ -163,19 +163,22 @@ std::string Header() {
 
 }  // namespace
 
+std::string ResultsCsvLine(const TrialRow& r) {
+  std::string line;
+  for (size_t c = 0; c < kColumnCount; ++c) {
+    const std::string field = kColumns[c].write(r);
+    if (field.find_first_of(",\"\n") != std::string::npos) {
+      throw std::invalid_argument("results.csv: scene name '" + r.scene +
+                                  "' has a comma, quote or newline");
+    }
+    line += (c ? "," : "") + field;
+  }
+  return line;
+}
+
 std::string ResultsCsv(const std::vector<TrialRow>& rows) {
   std::string out = Header() + "\n";
-  for (const TrialRow& r : rows) {
-    for (size_t c = 0; c < kColumnCount; ++c) {
-      const std::string field = kColumns[c].write(r);
-      if (field.find_first_of(",\"\n") != std::string::npos) {
-        throw std::invalid_argument("results.csv: scene name '" + r.scene +
-                                    "' has a comma, quote or newline");
-      }
-      out += (c ? "," : "") + field;
-    }
-    out += "\n";
-  }
+  for (const TrialRow& r : rows) out += ResultsCsvLine(r) + "\n";
   return out;
 }
 

@@ -35,12 +35,24 @@ void WriteAll(int fd, const std::string& text, const std::filesystem::path& file
 
 RowJournal::RowJournal(const std::filesystem::path& file, bool keep) : file_(file), keep_(keep) {}
 
+// How much of a journal to keep when appending to it: up to its last whole
+// line, and nothing unless its header is whole.
+static size_t WholeLines(const std::filesystem::path& file) {
+  std::error_code ec;
+  if (!std::filesystem::exists(file, ec)) return 0;
+  const std::string text = ReadFile(file, "journal");
+  const size_t end = text.rfind('\n');
+  if (end == std::string::npos || text.compare(0, Header().size(), Header()) != 0) return 0;
+  return end + 1;
+}
+
 void RowJournal::Open() {
-  const bool fresh = !keep_ || !std::filesystem::exists(file_);
-  fd_ = ::open(file_.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC | (fresh ? O_TRUNC : 0),
-               0644);
-  if (fd_ < 0) throw std::runtime_error(file_.string() + ": cannot open: " + std::strerror(errno));
-  if (fresh) WriteAll(fd_, Header(), file_);
+  const size_t keep = keep_ ? WholeLines(file_) : 0;
+  fd_ = ::open(file_.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+  if (fd_ < 0 || ::ftruncate(fd_, off_t(keep)) != 0) {
+    throw std::runtime_error(file_.string() + ": cannot open: " + std::strerror(errno));
+  }
+  if (keep == 0) WriteAll(fd_, Header(), file_);
 }
 
 RowJournal::~RowJournal() {
@@ -49,8 +61,7 @@ RowJournal::~RowJournal() {
 
 void RowJournal::Append(const TrialRow& row) {
   if (fd_ < 0) Open();
-  const std::string csv = ResultsCsv({row});
-  WriteAll(fd_, csv.substr(Header().size()), file_);
+  WriteAll(fd_, ResultsCsvLine(row) + "\n", file_);
 }
 
 std::vector<TrialRow> ReadRowJournal(const std::filesystem::path& file) {

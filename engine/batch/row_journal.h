@@ -12,8 +12,9 @@ namespace evacsim::engine {
 
 class RowJournal {
  public:
-  // Appends to `file` (keep) or starts it anew, on the first row: a sweep
-  // that fails before any trial has finished leaves no journal.
+  // Appends to `file` (keep; after its last whole line, so that a line torn
+  // by a kill is dropped) or starts it anew, on the first row: a sweep that
+  // fails before any trial has finished leaves no journal.
   RowJournal(const std::filesystem::path& file, bool keep);
   ~RowJournal();
   RowJournal(const RowJournal&) = delete;

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <nlohmann/json.hpp>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <system_error>
@@ -16,7 +17,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-nlohmann::ordered_json RunJson(const TrialRow& row) {
+nlohmann::ordered_json RunJson(const TrialRow& row, const WorldModel& world) {
   nlohmann::ordered_json json;
   json["trial"] = row.trial;
   json["scene"] = row.scene;
@@ -28,6 +29,10 @@ nlohmann::ordered_json RunJson(const TrialRow& row) {
   json["human_start"] = {row.pose.human.position.x(), row.pose.human.position.y(),
                          row.pose.human.yaw};
   json["uav_start"] = {row.pose.uav.position.x(), row.pose.uav.position.y(), row.pose.uav.yaw};
+  if (world.mesh) {
+    json["furniture"] = world.furniture.size();
+    json["blocked_pathways"] = world.blocked_pathways;
+  }
   json.update(ToJson(row.summary));
   return json;
 }
@@ -45,25 +50,39 @@ fs::path KeyFile(const TrialRow& row) {
   return file += ".keys";
 }
 
+// `target` replaced by `fresh` (a folder beside it), the old one moved to
+// `old` and removed; on failure the old one is put back.
+void Replace(const fs::path& fresh, const fs::path& target, const fs::path& old) {
+  std::error_code ec;
+  fs::remove_all(old, ec);
+  const bool had = fs::exists(target);
+  if (had) fs::rename(target, old, ec);
+  if (!ec) fs::rename(fresh, target, ec);
+  if (ec) {
+    std::error_code ignored;
+    if (had && !fs::exists(target)) fs::rename(old, target, ignored);
+    fs::remove_all(fresh, ignored);
+    throw std::runtime_error(target.string() + ": cannot put the folder in place: " + ec.message());
+  }
+  fs::remove_all(old, ec);
+}
+
 void WriteRunFolder(const fs::path& runs_dir, const TrialRow& row,
-                    const std::vector<TrialStep>& steps, double dt_s) {
+                    const std::vector<TrialStep>& steps, double dt_s, const WorldModel& world) {
   const fs::path target = runs_dir / RunFolder(row);
-  const std::string pid = std::to_string(::getpid());
-  const fs::path aside = target.parent_path() / ("." + target.filename().string() + ".new." + pid);
-  const fs::path old = target.parent_path() / ("." + target.filename().string() + ".old." + pid);
+  const std::string hidden = "." + target.filename().string() + "." + std::to_string(::getpid());
+  const fs::path aside = target.parent_path() / (hidden + ".new");
   std::error_code ec;
   fs::create_directories(aside, ec);
   if (ec) throw std::runtime_error(aside.string() + ": cannot create the folder: " + ec.message());
-  WriteFileAtomically(aside / "trajectory.csv", FormatTrajectoryCsv(steps, dt_s));
-  WriteFileAtomically(aside / "summary.json", RunJson(row).dump(2) + "\n");
-  if (fs::exists(target)) fs::rename(target, old, ec);
-  if (!ec) fs::rename(aside, target, ec);
-  if (ec) {
-    fs::remove_all(aside);
-    throw std::runtime_error(target.string() +
-                             ": cannot put the run folder in place: " + ec.message());
+  try {
+    WriteFileAtomically(aside / "trajectory.csv", FormatTrajectoryCsv(steps, dt_s));
+    WriteFileAtomically(aside / "summary.json", RunJson(row, world).dump(2) + "\n");
+  } catch (...) {
+    fs::remove_all(aside, ec);
+    throw;
   }
-  fs::remove_all(old, ec);
+  Replace(aside, target, target.parent_path() / (hidden + ".old"));
 }
 
 void CopyRunFolders(const fs::path& from_runs, const fs::path& to_runs,
@@ -74,8 +93,8 @@ void CopyRunFolders(const fs::path& from_runs, const fs::path& to_runs,
     std::error_code ec;
     fs::create_directories(to.parent_path(), ec);
     const fs::path aside = to.parent_path() / ("." + to.filename().string() + ".copy");
-    fs::remove_all(aside, ec);
-    fs::copy(from, aside, fs::copy_options::recursive, ec);
+    if (!ec) fs::remove_all(aside, ec);
+    if (!ec) fs::copy(from, aside, fs::copy_options::recursive, ec);
     if (!ec) fs::rename(aside, to, ec);
     if (ec) {
       throw std::runtime_error(to.string() + ": cannot copy the run folder from " + from.string() +
@@ -84,18 +103,27 @@ void CopyRunFolders(const fs::path& from_runs, const fs::path& to_runs,
   }
 }
 
-void CommitRunFolders(const fs::path& dir) {
-  const fs::path partial = dir / kPartialRunsFolder, runs = dir / kRunsFolder;
-  const fs::path old = dir / (std::string(kRunsFolder) + ".old");
+void CommitRunFolders(const fs::path& dir, const std::vector<TrialRow>& rows) {
+  const fs::path partial = dir / kPartialRunsFolder;
   std::error_code ec;
   fs::create_directories(partial, ec);
-  fs::remove_all(old, ec);
-  if (fs::exists(runs)) fs::rename(runs, old, ec);
-  if (!ec) fs::rename(partial, runs, ec);
-  if (ec)
-    throw std::runtime_error(runs.string() +
-                             ": cannot put the run folders in place: " + ec.message());
-  fs::remove_all(old, ec);
+  // Only the rows' folders: none of a sweep before, or one left half-built.
+  std::set<fs::path> keep;
+  for (const TrialRow& row : rows) keep.insert(RunFolder(row));
+  std::vector<fs::path> stale;
+  for (const fs::directory_entry& method : fs::directory_iterator(partial, ec)) {
+    bool used = false;
+    for (const fs::directory_entry& run : fs::directory_iterator(method.path(), ec)) {
+      if (keep.count(fs::relative(run.path(), partial))) {
+        used = true;
+      } else {
+        stale.push_back(run.path());
+      }
+    }
+    if (!used) stale.push_back(method.path());
+  }
+  for (const fs::path& p : stale) fs::remove_all(p, ec);
+  Replace(partial, dir / kRunsFolder, dir / (std::string(kRunsFolder) + ".old"));
 }
 
 }  // namespace evacsim::engine

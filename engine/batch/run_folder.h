@@ -10,6 +10,7 @@
 
 #include "engine/batch/sweep.h"
 #include "engine/sim/trial.h"
+#include "engine/sim/trial_setup.h"
 
 namespace evacsim::engine {
 
@@ -18,9 +19,10 @@ std::filesystem::path KeyFile(const TrialRow& row);
 
 // Builds the folder beside its place and renames it there, replacing a
 // folder of the same trial, so that runs_dir holds whole run folders only.
-// Throws std::runtime_error naming the folder.
+// summary.json also has the furniture and the closed pathways of `world`.
+// Throws std::runtime_error naming the folder, leaving the one before.
 void WriteRunFolder(const std::filesystem::path& runs_dir, const TrialRow& row,
-                    const std::vector<TrialStep>& steps, double dt_s);
+                    const std::vector<TrialStep>& steps, double dt_s, const WorldModel& world);
 
 // A sweep's output folder holds its finished run folders in runs/, and a
 // sweep in progress writes into runs.partial/ beside it (kept for --resume).
@@ -31,7 +33,8 @@ inline const char* const kPartialRunsFolder = "runs.partial";
 // a folder already in to_runs is kept).
 void CopyRunFolders(const std::filesystem::path& from_runs, const std::filesystem::path& to_runs,
                     const std::vector<TrialRow>& rows);
-// runs.partial/ of `dir` becomes its runs/, replacing the one before.
-void CommitRunFolders(const std::filesystem::path& dir);
+// runs.partial/ of `dir`, with only the rows' run folders kept, becomes its
+// runs/, replacing the one before.
+void CommitRunFolders(const std::filesystem::path& dir, const std::vector<TrialRow>& rows);
 
 }  // namespace evacsim::engine

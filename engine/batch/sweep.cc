@@ -45,11 +45,17 @@ namespace {
 // (0 where no furniture is placed).
 using WorldKey = std::tuple<int, Messiness, std::uint64_t>;
 
-// One trial: its row's identity, and the scene as its world was built.
+// One trial: its row's identity, and its cell: the scene at its level (and,
+// repeating, with its repeat's seed), as its world was built.
 struct Job {
   TrialRow row;  // without the summary
-  Scene level;   // the scene at the trial's level (and, repeating, its seed)
+  int cell = 0;  // in Plan::cells
   WorldKey world;
+};
+
+struct Plan {
+  std::vector<Scene> cells;
+  std::vector<Job> jobs;  // the shard's, in trial order
 };
 
 std::vector<Messiness> Levels(const Scene& scene, const SweepOptions& options) {
@@ -61,51 +67,71 @@ WorldKey KeyOf(int scene_index, const Scene& level) {
   return {scene_index, level.messiness, furnished ? level.sim.seed : 0};
 }
 
-// Trial t of the whole sweep: scenes, then levels, then starts, then methods.
-Job JobOf(const std::vector<Scene>& scenes, const SweepOptions& options, int scene_index, int trial,
-          int first_trial) {
-  const Scene& base = scenes[scene_index];
-  const int methods = int(options.methods.size());
-  const int k = trial - first_trial;
-  const int starts = options.StartsPerLevel();
-  Job job;
-  job.row.trial = trial;
-  job.row.scene = base.file;
-  job.row.messiness = Levels(base, options)[k / methods / starts];
-  job.row.method = options.methods[k % methods];
-  job.row.solver = base.guidance.solver;
-  job.row.start = k / methods % starts;
-  job.row.seed = TrialSeed(base, job.row.start);
-  job.level = CellScene(base, job.row.messiness, options.repeat > 0 ? job.row.start : -1);
-  job.world = KeyOf(scene_index, job.level);
-  return job;
+// Trials per scene, checked against kMaxSweepTrials before any is made.
+std::vector<int> TrialsPerScene(const std::vector<Scene>& scenes, const SweepOptions& options) {
+  std::vector<int> counts;
+  long long total = 0;
+  for (const Scene& scene : scenes) {
+    const long long n = static_cast<long long>(Levels(scene, options).size()) *
+                        options.StartsPerLevel() * static_cast<long long>(options.methods.size());
+    total += n;
+    if (total > kMaxSweepTrials) {
+      throw std::invalid_argument("the sweep has more than " + std::to_string(kMaxSweepTrials) +
+                                  " trials (the limit kMaxSweepTrials)");
+    }
+    counts.push_back(int(n));
+  }
+  return counts;
 }
 
-// The shard's jobs, in trial order.
-std::vector<Job> ShardJobs(const std::vector<Scene>& scenes, const SweepOptions& options) {
-  std::vector<Job> jobs;
+// Trial t of scene s, its k-th: levels, then starts, then methods.
+TrialRow RowOf(const Scene& base, const SweepOptions& options, int trial, int k) {
+  const int methods = int(options.methods.size());
+  const int starts = options.StartsPerLevel();
+  TrialRow row;
+  row.trial = trial;
+  row.scene = base.file;
+  row.messiness = Levels(base, options)[k / methods / starts];
+  row.method = options.methods[k % methods];
+  row.solver = base.guidance.solver;
+  row.start = k / methods % starts;
+  row.seed = TrialSeed(base, row.start);
+  return row;
+}
+
+// The shard's jobs, each cell's scene made once.
+Plan ShardPlan(const std::vector<Scene>& scenes, const SweepOptions& options) {
+  const std::vector<int> per_scene = TrialsPerScene(scenes, options);
+  Plan plan;
+  std::map<std::tuple<int, Messiness, int>, int> cells;
   int first = 0;
   for (int s = 0; s < int(scenes.size()); ++s) {
-    const int per_scene = int(Levels(scenes[s], options).size()) * options.StartsPerLevel() *
-                          int(options.methods.size());
-    for (int t = first; t < first + per_scene; ++t) {
-      if (t % options.shards == options.shard) jobs.push_back(JobOf(scenes, options, s, t, first));
+    for (int t = first; t < first + per_scene[s]; ++t) {
+      if (t % options.shards != options.shard) continue;
+      Job job;
+      job.row = RowOf(scenes[s], options, t, t - first);
+      const int repeat = options.repeat > 0 ? job.row.start : -1;
+      const auto [it, fresh] =
+          cells.emplace(std::make_tuple(s, job.row.messiness, repeat), int(plan.cells.size()));
+      if (fresh) plan.cells.push_back(CellScene(scenes[s], job.row.messiness, repeat));
+      job.cell = it->second;
+      job.world = KeyOf(s, plan.cells[job.cell]);
+      plan.jobs.push_back(std::move(job));
     }
-    first += per_scene;
+    first += per_scene[s];
   }
-  return jobs;
+  return plan;
 }
 
 // Every world the jobs fly in, the scenes' own (`models`) reused.
-std::map<WorldKey, WorldModel> BuildWorlds(const std::vector<Scene>& scenes,
-                                           const std::vector<Job>& jobs,
+std::map<WorldKey, WorldModel> BuildWorlds(const std::vector<Scene>& scenes, const Plan& plan,
                                            std::vector<WorldModel> models) {
   std::map<WorldKey, WorldModel> worlds;
   for (int s = 0; s < int(models.size()); ++s) worlds[KeyOf(s, scenes[s])] = std::move(models[s]);
   std::set<WorldKey> used;
-  for (const Job& job : jobs) {
+  for (const Job& job : plan.jobs) {
     used.insert(job.world);
-    if (!worlds.count(job.world)) worlds[job.world] = BuildWorldModel(job.level);
+    if (!worlds.count(job.world)) worlds[job.world] = BuildWorldModel(plan.cells[job.cell]);
   }
   for (auto it = worlds.begin(); it != worlds.end();) {
     it = used.count(it->first) ? std::next(it) : worlds.erase(it);
@@ -117,46 +143,57 @@ std::map<WorldKey, WorldModel> BuildWorlds(const std::vector<Scene>& scenes,
 // consecutive jobs and share it, and a start that cannot be placed fails
 // the sweep at once.
 void PlaceStarts(const SweepOptions& options, const std::map<WorldKey, WorldModel>& worlds,
-                 std::vector<Job>* jobs) {
-  for (size_t i = 0; i < jobs->size(); ++i) {
-    Job& job = (*jobs)[i];
-    const Job* previous = i > 0 ? &(*jobs)[i - 1] : nullptr;
+                 Plan* plan) {
+  std::vector<Job>& jobs = plan->jobs;
+  for (size_t i = 0; i < jobs.size(); ++i) {
+    Job& job = jobs[i];
+    const Scene& cell = plan->cells[job.cell];
+    const Job* previous = i > 0 ? &jobs[i - 1] : nullptr;
     if (previous && previous->world == job.world && previous->row.start == job.row.start) {
       job.row.pose = previous->row.pose;
     } else {
       const WorldModel& model = worlds.at(job.world);
-      job.row.pose = options.repeat > 0
-                         ? JitterStart(job.level, model, job.row.start)
-                         : SampleStart(job.level, model, options.sampling, job.row.start);
+      job.row.pose = options.repeat > 0 ? JitterStart(cell, model, job.row.start)
+                                        : SampleStart(cell, model, options.sampling, job.row.start);
     }
-    job.row.exit_distance_m = (job.row.pose.human.position - job.level.goal).norm();
+    job.row.exit_distance_m = (job.row.pose.human.position - cell.goal).norm();
   }
 }
 
+bool SamePose(const Pose2& a, const Pose2& b) {
+  return a.position == b.position && a.yaw == b.yaw;
+}
+
+// The same trial, posed the same way (results.csv keeps numbers exactly).
 bool SameTrial(const TrialRow& a, const TrialRow& b) {
   return a.trial == b.trial && a.scene == b.scene && a.messiness == b.messiness &&
-         a.start == b.start && a.seed == b.seed && a.method == b.method;
+         a.start == b.start && a.seed == b.seed && a.method == b.method && a.solver == b.solver &&
+         SamePose(a.pose.human, b.pose.human) && SamePose(a.pose.uav, b.pose.uav);
 }
 
 std::string Describe(const TrialRow& r) {
   return r.scene + " " + ToString(r.messiness) + " start " + std::to_string(r.start) + " " +
-         ToString(r.method);
+         ToString(r.method) + " seed " + std::to_string(r.seed);
 }
 
 // The finished rows by job index; throws where one is not this shard's.
 std::map<size_t, TrialRow> MatchFinished(const std::vector<Job>& jobs,
-                                         const std::vector<TrialRow>& finished) {
+                                         const std::vector<TrialRow>& finished,
+                                         const std::string& source) {
   std::map<int, size_t> index;
   for (size_t i = 0; i < jobs.size(); ++i) index[jobs[i].row.trial] = i;
   std::map<size_t, TrialRow> matched;
   for (const TrialRow& r : finished) {
     const auto it = index.find(r.trial);
     if (it == index.end() || !SameTrial(r, jobs[it->second].row)) {
-      throw std::runtime_error(
-          "trial " + std::to_string(r.trial) + " (" + Describe(r) + ") is not this sweep's " +
-          (it == index.end() ? std::string("(no such trial in this shard)")
-                             : "(here it is " + Describe(jobs[it->second].row) + ")") +
-          "; resume with the same scenes and options, or use another --out");
+      const std::string here = it == index.end() ? "no such trial in this shard"
+                               : Describe(r) == Describe(jobs[it->second].row)
+                                   ? "here its start poses or solver differ"
+                                   : "here it is " + Describe(jobs[it->second].row);
+      throw std::runtime_error((source.empty() ? "" : source + ": ") + "trial " +
+                               std::to_string(r.trial) + " (" + Describe(r) +
+                               ") is not this sweep's (" + here +
+                               "); resume with the same scenes and options, or use another --out");
     }
     matched[it->second] = r;
   }
@@ -165,10 +202,12 @@ std::map<size_t, TrialRow> MatchFinished(const std::vector<Job>& jobs,
 
 // Each key file the trials to run replay, read before any trial runs.
 void CheckKeyFiles(const SweepOptions& options, const std::vector<Job>& jobs,
-                   const std::map<size_t, TrialRow>& finished) {
+                   const std::vector<TrialRow>& finished) {
   if (options.keys_dir.empty()) return;
+  std::set<int> done;
+  for (const TrialRow& r : finished) done.insert(r.trial);
   for (size_t i = 0; i < jobs.size(); ++i) {
-    if (finished.count(i)) continue;
+    if (done.count(jobs[i].row.trial)) continue;
     const std::filesystem::path file = options.keys_dir / KeyFile(jobs[i].row);
     if (!std::filesystem::is_regular_file(file)) {
       throw SceneError(file.string() + ": no key file for trial " +
@@ -197,9 +236,9 @@ class JobRunner {
   JobRunner(const SweepOptions& options, const std::map<WorldKey, WorldModel>& worlds)
       : options_(options), worlds_(worlds) {}
 
-  TrialRow Run(const Job& job) {
+  TrialRow Run(const Job& job, const Scene& cell) {
     TrialRow row = job.row;
-    Scene scene = TrialScene(job.level, row.pose, row.method, row.seed);
+    Scene scene = TrialScene(cell, row.pose, row.method, row.seed);
     if (!options_.keys_dir.empty()) {
       scene.human.keys_file = std::filesystem::absolute(options_.keys_dir / KeyFile(row)).string();
     }
@@ -214,7 +253,7 @@ class JobRunner {
     const TrialResult result = RunSetupTrial(setup, sight.get());
     row.summary = Summarize(setup, result);
     if (!options_.runs_dir.empty()) {
-      WriteRunFolder(options_.runs_dir, row, result.steps, setup.config.dt_s);
+      WriteRunFolder(options_.runs_dir, row, result.steps, setup.config.dt_s, model);
     }
     return row;
   }
@@ -235,11 +274,13 @@ std::vector<TrialRow> RunSweep(const std::vector<Scene>& scenes, const SweepOpti
     throw std::invalid_argument("RunSweep: one world model per scene");
   }
   if (!options.runs_dir.empty()) CheckRunFolderNames(scenes);
-  std::vector<Job> jobs = ShardJobs(scenes, options);
-  const std::map<size_t, TrialRow> finished = MatchFinished(jobs, options.finished);
-  CheckKeyFiles(options, jobs, finished);
-  const std::map<WorldKey, WorldModel> worlds = BuildWorlds(scenes, jobs, std::move(models));
-  PlaceStarts(options, worlds, &jobs);
+  Plan plan = ShardPlan(scenes, options);
+  const std::vector<Job>& jobs = plan.jobs;
+  CheckKeyFiles(options, jobs, options.finished);
+  const std::map<WorldKey, WorldModel> worlds = BuildWorlds(scenes, plan, std::move(models));
+  PlaceStarts(options, worlds, &plan);
+  const std::map<size_t, TrialRow> finished =
+      MatchFinished(jobs, options.finished, options.finished_source);
 
   std::vector<TrialRow> rows(jobs.size());
   std::vector<size_t> to_run;
@@ -262,21 +303,21 @@ std::vector<TrialRow> RunSweep(const std::vector<Scene>& scenes, const SweepOpti
   const int workers = std::min<int>(options.jobs, total);
   if (workers <= 1) {
     for (int n = 0; n < total; ++n) {
-      rows[to_run[n]] = runner.Run(jobs[to_run[n]]);
+      const Job& job = jobs[to_run[n]];
+      rows[to_run[n]] = runner.Run(job, plan.cells[job.cell]);
       if (progress) progress(rows[to_run[n]], n + 1, total);
     }
     return rows;
   }
   WorkerPool pool(workers, to_run.size(), [&](size_t n) {
-    std::string csv = ResultsCsv({runner.Run(jobs[to_run[n]])});
-    csv.pop_back();                                                   // its newline
-    return std::to_string(n) + " " + csv.substr(csv.find('\n') + 1);  // the row, no header
+    const Job& job = jobs[to_run[n]];
+    return std::to_string(n) + " " + ResultsCsvLine(runner.Run(job, plan.cells[job.cell]));
   });
   int done = 0;
   for (std::string line; pool.Next(&line);) {
     const size_t space = line.find(' ');
     const size_t i = to_run[std::stoul(line.substr(0, space))];
-    rows[i] = ParseResultsCsv(ResultsCsv({}) + line.substr(space + 1), "worker")[0];
+    rows[i] = ParseResultsCsv(ResultsCsv({}) + line.substr(space + 1) + "\n", "worker")[0];
     if (progress) progress(rows[i], ++done, total);
   }
   return rows;

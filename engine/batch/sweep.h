@@ -32,6 +32,10 @@ struct TrialRow {
   TrialSummary summary;
 };
 
+// The most trials a sweep may have (scenes x levels x starts x methods),
+// checked before any is set up.
+inline constexpr long long kMaxSweepTrials = 1000000;
+
 struct SweepOptions {
   std::vector<GuidanceMethod> methods = {GuidanceMethod::kContext, GuidanceMethod::kNoContext,
                                          GuidanceMethod::kHandoff};
@@ -53,15 +57,16 @@ struct SweepOptions {
   // Each must be this sweep's trial of its number (the same scene, level,
   // start, seed and method).
   std::vector<TrialRow> finished;
+  std::string finished_source;  // the file they were read from, for messages
   int StartsPerLevel() const { return repeat > 0 ? repeat : sampling.count; }
   void Validate() const;  // throws std::invalid_argument naming the field
 };
 
 // The scene of a sweep's cell: at `level`, and for repeat `repeat` (>= 0)
 // of a repeated sweep with the repeat's seed (TrialSeed), from which its
-// furniture and jitter are drawn; repeat < 0: the scene's own seed. So
-// `evacsim run SCENE --messiness LEVEL --seed SEED` flies in the world of a
-// row with that level and seed.
+// furniture and jitter are drawn; repeat < 0 (drawn starts): the scene's own
+// seed. So `evacsim run SCENE --messiness LEVEL --seed SEED` flies in the
+// world of a repeated sweep's row with that level and seed.
 Scene CellScene(const Scene& scene, Messiness level, int repeat);
 
 // Called in the parent process, in the order the trials finish.
@@ -72,7 +77,9 @@ using SweepProgress = std::function<void(const TrialRow& row, int done, int tota
 // LoadScene), one per scene, used where a trial's world is the scene's own;
 // every other world (another level, another repeat's furniture) is built
 // here. Throws SceneError when a world cannot be built, a start placed, or a
-// key file read; std::runtime_error when a finished row is not this sweep's.
+// key file read; std::runtime_error when a finished row is not this sweep's;
+// std::invalid_argument for bad options, more than kMaxSweepTrials trials, or
+// two scenes of one name when run folders are written.
 std::vector<TrialRow> RunSweep(const std::vector<Scene>& scenes, const SweepOptions& options,
                                const SweepProgress& progress = {},
                                std::vector<WorldModel> models = {});

@@ -60,36 +60,42 @@ TEST(MeshCli, RunGuidesThePersonAcrossTheCampusAtMediumMessiness) {
 }
 
 // The paper's Table II, with the cone person (the vision person's sweep is
-// the README's): zero and high messiness, both methods, one repeat each.
+// the README's): zero and high messiness, both methods, two repeats, each
+// repeat with its own furniture.
 TEST(MeshCli, TrialsAtTwoLevelsFillThePapersTableII) {
   const TempDir dir;
   const fs::path out = dir / "t2";
   const Output o = Evacsim("trials " + Quote(kCampus) +
                            " --human cone --messiness zero,high --methods context,no-context "
-                           "--repeat 1 --jobs 2 --out " +
+                           "--repeat 2 --jobs 2 --out " +
                            Quote(out.string()));
   ASSERT_EQ(o.exit_code, 0) << o.err;
   const std::vector<std::string> rows = Lines(ReadText(out / "results.csv"));
-  ASSERT_EQ(rows.size(), 5u);
-  const char* levels[] = {"zero", "zero", "high", "high"};
-  std::vector<double> geodesic;
-  for (int i = 0; i < 4; ++i) {
+  ASSERT_EQ(rows.size(), 9u);
+  for (int i = 0; i < 8; ++i) {
     std::vector<std::string> f;
     std::stringstream in(rows[i + 1]);
     for (std::string cell; std::getline(in, cell, ',');) f.push_back(cell);
-    EXPECT_EQ(f[2], levels[i]) << rows[i + 1];
+    EXPECT_EQ(f[2], i < 4 ? "zero" : "high") << rows[i + 1];
     EXPECT_EQ(f[13], "1") << rows[i + 1];  // reached
-    geodesic.push_back(std::stod(f[17]));
   }
-  // High messiness closes two pathways: the way out can only grow longer.
-  EXPECT_GE(geodesic[2], geodesic[0] - 1e-9);
+  // Each high repeat closes its own two pathways; the way out can only grow.
+  const auto run = [&](const std::string& name) {
+    return nlohmann::json::parse(ReadText(out / "runs" / "context" / name / "summary.json"));
+  };
+  EXPECT_TRUE(run("campus-zero-0").at("blocked_pathways").empty());
+  const nlohmann::json high0 = run("campus-high-0"), high1 = run("campus-high-1");
+  EXPECT_EQ(high0.at("blocked_pathways").size(), 2u);
+  EXPECT_EQ(high1.at("blocked_pathways").size(), 2u);
+  EXPECT_NE(high0.at("blocked_pathways"), high1.at("blocked_pathways"));
+  EXPECT_GE(high0.at("geodesic_m").get<double>(),
+            run("campus-zero-0").at("geodesic_m").get<double>() - 1e-9);
   const std::string table = ReadText(out / "table.md");
   EXPECT_THAT(table, HasSubstr("### campus: the paper's Table II"));
   EXPECT_THAT(table, ::testing::ContainsRegex(
                          "\\| Without context \\| [0-9.]+ \\(167.0\\) \\| - \\(269.2\\) "
                          "\\| [0-9.]+ \\(470.7\\) \\|"));
-  EXPECT_THAT(table, ::testing::ContainsRegex("\\| context \\| high \\| 1 \\| 1/1 \\|"));
-  EXPECT_TRUE(fs::exists(out / "runs" / "context" / "campus-high-0" / "trajectory.csv"));
+  EXPECT_THAT(table, ::testing::ContainsRegex("\\| context \\| high \\| 2 \\| 2/2 \\|"));
 }
 
 TEST(MeshCli, MapDrawsTheFlattenedCampusAndHighMessinessClosesTwoPathways) {

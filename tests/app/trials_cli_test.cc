@@ -440,13 +440,22 @@ TEST(TrialsCliBadInput, BadMessinessRepeatResumeAndKeys) {
   ExpectFailsCleanly(TrialsArgs(scene, "--human keys --keys-dir " + Quote(dir / "nokeys"), out),
                      out, {"nokeys/context/tiny-zero-0.keys: no key file for trial 0"},
                      /*out_may_exist=*/true);
+  // A stopped sweep's journal, without --resume: refused, nothing lost.
+  fs::create_directories(out);
+  WriteText(out / "results.partial.csv", "x\n");
+  {
+    const Output o = Evacsim(TrialsArgs(scene, "", out));
+    EXPECT_NE(o.exit_code, 0);
+    EXPECT_THAT(o.err, HasSubstr("results.partial.csv: a sweep was stopped here; --resume"));
+    EXPECT_EQ(ReadText(out / "results.partial.csv"), "x\n");
+  }
   // --resume over another sweep's journal: refused, the journal kept.
   fs::create_directories(out);
   const std::string other = TwoRowCsv();
   WriteText(out / "results.partial.csv", other);
   const Output o = Evacsim(TrialsArgs(scene, "--resume", out));
   EXPECT_NE(o.exit_code, 0);
-  EXPECT_THAT(o.err, HasSubstr("trial 0 (s.yaml zero start 0 context) is not this sweep's"));
+  EXPECT_THAT(o.err, HasSubstr("trial 0 (s.yaml zero start 0 context seed 11) is not this sweep's"));
   EXPECT_EQ(ReadText(out / "results.partial.csv"), other);
 }
 

@@ -82,5 +82,26 @@ TEST(RowJournal, ALineTornByAKillIsLeftOutAndABadLineNamesTheFile) {
   EXPECT_THROW(nowhere.Append(Rows()[0]), std::runtime_error);
 }
 
+TEST(RowJournal, ResumedAfterATornLineItAppendsAfterTheLastWholeOne) {
+  TempDir dir;
+  const std::vector<TrialRow> rows = Rows();
+  const std::string two = ResultsCsv({rows[0], rows[1]});
+  testing::WriteText(dir / "j.csv", two + "12,scenes/cam");  // killed writing the third
+  {
+    RowJournal journal(dir / "j.csv", /*keep=*/true);
+    journal.Append(rows[2]);
+  }
+  EXPECT_EQ(ReadText(dir / "j.csv"), ResultsCsv(rows));
+  // A torn header, or an empty file: started anew.
+  for (const std::string torn : {std::string(), two.substr(0, 9)}) {
+    testing::WriteText(dir / "j.csv", torn);
+    {
+      RowJournal journal(dir / "j.csv", /*keep=*/true);
+      journal.Append(rows[1]);
+    }
+    EXPECT_EQ(ReadText(dir / "j.csv"), ResultsCsv({rows[1]}));
+  }
+}
+
 }  // namespace
 }  // namespace evacsim::engine

@@ -137,6 +137,23 @@ TEST(RunSweep, RunFoldersHoldEachTrialsTrajectoryAndSummary) {
   }
 }
 
+TEST(CommitRunFolders, KeepsOnlyTheRowsFoldersAndReplacesTheRunsBefore) {
+  TempDir dir;
+  SweepOptions o = RepeatOptions(1);
+  o.runs_dir = dir / kPartialRunsFolder;
+  const std::vector<TrialRow> rows = RunSweep({Tiny()}, o);
+  // A folder of a sweep before, one half-built, and a runs/ before.
+  std::filesystem::create_directories(o.runs_dir / "context" / "tiny-zero-7");
+  std::filesystem::create_directories(o.runs_dir / "context" / ".tiny-zero-0.99.new");
+  std::filesystem::create_directories(o.runs_dir / "hand-off" / "tiny-zero-0");
+  std::filesystem::create_directories(dir / kRunsFolder / "old");
+  CommitRunFolders(dir.path(), rows);
+  EXPECT_EQ(testing::ListDir(dir.path()), (std::vector<std::string>{"runs"}));
+  EXPECT_EQ(testing::ListDir(dir / "runs"), (std::vector<std::string>{"context", "no-context"}));
+  EXPECT_EQ(testing::ListDir(dir / "runs" / "context"), (std::vector<std::string>{"tiny-zero-0"}));
+  EXPECT_TRUE(std::filesystem::exists(dir / "runs" / "context" / "tiny-zero-0" / "summary.json"));
+}
+
 TEST(RunSweep, FinishedRowsAreKeptAndOnlyTheOthersRun) {
   const Scene scene = Tiny();
   const std::vector<TrialRow> all = RunSweep({scene}, RepeatOptions(2));
@@ -167,17 +184,36 @@ TEST(RunSweep, AFinishedRowOfAnotherSweepIsRefusedNamingBoth) {
   row.start = 0;
   row.seed = 12345;  // not the start's seed
   o.finished = {row};
+  o.finished_source = "out/results.partial.csv";
   try {
     RunSweep({scene}, o);
     FAIL() << "accepted";
   } catch (const std::runtime_error& e) {
-    EXPECT_THAT(e.what(), HasSubstr("trial 1 (tiny.yaml zero start 0 no-context) is not this "
-                                    "sweep's"));
+    EXPECT_THAT(
+        e.what(),
+        HasSubstr("out/results.partial.csv: trial 1 (tiny.yaml zero start 0 no-context seed "
+                  "12345) is not this sweep's (here it is tiny.yaml zero start 0 "
+                  "no-context seed " +
+                  std::to_string(TrialSeed(scene, 0)) + ")"));
   }
+  // The same identity with another start pose (other starts drawn): refused.
+  const std::vector<TrialRow> all = RunSweep({scene}, RepeatOptions(2));
+  row = all[1];
+  row.pose.human.position.x() += 1e-9;
+  o.finished = {row};
+  try {
+    RunSweep({scene}, o);
+    FAIL() << "accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("here its start poses or solver differ"));
+  }
+  row = all[1];
   row.trial = 9;  // beyond the sweep's 4
-  row.seed = TrialSeed(scene, 0);
   o.finished = {row};
   EXPECT_THROW(RunSweep({scene}, o), std::runtime_error);
+  // Too many trials, before any is set up.
+  SweepOptions huge = RepeatOptions(600000);
+  EXPECT_THROW(RunSweep({scene}, huge), std::invalid_argument);
 }
 
 TEST(RunSweep, AKeyFilePersonReplaysEachTrialsKeyFileAndAMissingOneFailsFirst) {
@@ -192,7 +228,8 @@ TEST(RunSweep, AKeyFilePersonReplaysEachTrialsKeyFileAndAMissingOneFailsFirst) {
     RunSweep({scene}, o);
     FAIL() << "ran without the no-context key file";
   } catch (const SceneError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("keys/no-context/tiny-zero-0.keys: no key file for trial 1"));
+    EXPECT_THAT(e.what(), HasSubstr("keys/no-context/tiny-zero-0.keys: no key file for trial 1 "
+                                    "(tiny.yaml zero start 0 no-context seed"));
   }
   // Standing still in one, walking in the other: different trials.
   std::filesystem::create_directories(o.keys_dir / "no-context");
