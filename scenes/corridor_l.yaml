@@ -35,9 +35,19 @@ start:
   human: [1.0, 1.2, 0.0]
   uav: [2.5, 1.2, 0.0]
 
-# The paper fixed the context weight (Eq. p_value) at 0.1 here, since the
-# corridor has one kind of turn only; the key for it comes with the loader.
-guidance: {method: context}  # context | no-context
+# The paper: "Since there is only one type of turn in the environment, the
+# contextual weight in Eq. p_value is fixed at 0.1." One number gives every
+# turn type that weight (a list gives [quarter, T, cross, other]; the default
+# is the paper's 0.05, 0.10, 0.15, 0.20 of the 2D maps).
+guidance: {method: context, context_weights: 0.1}  # method: context | no-context
+
+# What the planner and the log see of the two positions: the experiment
+# tracked the person and the UAV with Crazyflie's Local Positioning System,
+# poses at 10 Hz within +-10 cm. The source samples the true positions at
+# `rate` Hz and holds each sample until the next, with an error uniform in
+# [-noise, +noise] m on each axis from sim.seed; trajectory.csv gains its
+# tracked_* columns. Without this section both see the exact poses.
+tracking: {rate: 10, noise: 0.1}
 
 # dt and max_time in s; a run that has not reached the exit by max_time fails.
 sim: {dt: 0.1, max_time: 600.0, seed: 1}

@@ -57,6 +57,8 @@ guidance:
   a_max: 1.5               # acceleration limit (m/s^2)
   alpha_max: 3.0           # turn-acceleration limit (rad/s^2)
   context_sum: 0.0         # sum of P_context of turning points in range (none in a hall)
+  context_weights: [0.05, 0.10, 0.15, 0.20]  # map and mesh worlds: P_context of a quarter,
+                           # T, cross and other turn; one number gives all four the same
 
 # The simulated person: a cone of view with line of sight. Seeing the UAV more
 # than stop_distance away, they walk toward it; otherwise they turn to scan.
@@ -79,6 +81,13 @@ human:
 uav:
   height: 1.8   # m
   radius: 0.25  # m
+
+# A pose source like the paper's Local Positioning System (Sec. IV-D): the
+# planner and trajectory.csv get the positions of the person and the UAV
+# sampled at `rate` Hz (each held until the next) with an error uniform in
+# [-noise, +noise] m on each axis, drawn from sim.seed. Absent (as here), both
+# get the exact poses; `tracking: {}` is 10 Hz and 0.1 m (scenes/corridor_l.yaml).
+# tracking: {rate: 10, noise: 0.1}
 
 # The simulation: control period, time cap and random seed.
 sim:

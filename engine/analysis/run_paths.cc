@@ -1,5 +1,6 @@
 #include "engine/analysis/run_paths.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
@@ -27,11 +28,18 @@ std::vector<std::string> SplitCommas(const std::string& line) {
   throw FileError(file.string() + ": " + problem);
 }
 
-// The indices of t and the four coordinates in the header.
-std::array<size_t, 5> Columns(const std::filesystem::path& file, const std::string& header,
-                              const char* robot_x, const char* robot_y) {
-  const std::vector<std::string> names = SplitCommas(header);
-  const char* wanted[5] = {"t", "human_x", "human_y", robot_x, robot_y};
+// The columns read: t, then the human's and the robot's x and y.
+using ColumnNames = std::array<const char*, 5>;
+constexpr ColumnNames kOutsideLog = {"t", "human_x", "human_y", "robot_x", "robot_y"};
+constexpr ColumnNames kRunFolder = {"t", "human_x", "human_y", "uav_x", "uav_y"};
+// A tracked run (a scene with `tracking:`): the positions the pose source
+// gave, which the planner saw, as the paper's LPS logs are.
+constexpr ColumnNames kTrackedRunFolder = {"t", "tracked_human_x", "tracked_human_y",
+                                           "tracked_uav_x", "tracked_uav_y"};
+
+// The indices of the wanted columns in the header.
+std::array<size_t, 5> Columns(const std::filesystem::path& file,
+                              const std::vector<std::string>& names, const ColumnNames& wanted) {
   std::array<size_t, 5> at{};
   for (int i = 0; i < 5; ++i) {
     size_t j = 0;
@@ -61,8 +69,10 @@ RunPaths ReadRunPaths(const std::filesystem::path& path) {
   std::istringstream in(ReadFile(file, "trajectory"));
   std::string line;
   if (!std::getline(in, line)) Fail(file, "empty, no header row");
-  const auto at =
-      folder ? Columns(file, line, "uav_x", "uav_y") : Columns(file, line, "robot_x", "robot_y");
+  const std::vector<std::string> names = SplitCommas(line);
+  const bool tracked = std::find(names.begin(), names.end(), "tracked_human_x") != names.end();
+  const ColumnNames& wanted = !folder ? kOutsideLog : tracked ? kTrackedRunFolder : kRunFolder;
+  const auto at = Columns(file, names, wanted);
   RunPaths run;
   run.source = file.string();
   for (int number = 2; std::getline(in, line); ++number) {

@@ -14,10 +14,12 @@
 //              solver: ipopt|structured, viewpoint_distance, viewpoint_margin, control_weight,
 //              personal_space, personal_space_weight,
 //              lookahead, beta, c, gamma, steps, horizon, v_max, omega_max,
-//              a_max, alpha_max, context_sum}
+//              a_max, alpha_max, context_sum,
+//              context_weights: w or [quarter, T, cross, other]}   (map and mesh worlds)
 //   human:    {model: cone|vision|keys, keys_file, fov_deg, range, speed, stop_distance,
 //              scan_rate, turn_rate, perception_rate, eye_height}
 //   sim:      {dt, max_time, stall_time, seed}
+//   tracking: {rate, noise}     (absent: the guide and the log get the true poses)
 //
 // Only world, goal and start are required (only world, for SceneOptions::world_only); every
 // parameter defaults to guidance::NmpcParams, ConeHumanParams and TrialConfig. An unknown key, a
@@ -27,6 +29,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -43,6 +46,7 @@
 #include "engine/world/furniture_placement.h"
 #include "engine/world/mesh_flattening.h"
 #include "engine/world/up_axis.h"
+#include "guidance/mapping/turning_points.h"
 #include "guidance/nmpc/nmpc_params.h"
 
 namespace evacsim::engine {
@@ -102,6 +106,11 @@ struct SceneGuidance {
   bool viewpoint_ahead = TrialConfig{}.viewpoint_ahead;  // viewpoint: ahead (or heading)
   SolverKind solver = TrialConfig{}.solver;
   double context_sum = TrialConfig{}.context_sum;
+  // P_context of a quarter, T, cross and other turn (paper Eq. 5-6); one
+  // number in the scene gives all four.
+  std::array<double, 4> context_weights = {
+      guidance::kContextWeights[0], guidance::kContextWeights[1], guidance::kContextWeights[2],
+      guidance::kContextWeights[3]};
 };
 
 struct SceneHuman {
@@ -143,6 +152,7 @@ struct Scene {
   SceneGuidance guidance;
   SceneHuman human;
   SceneSim sim;
+  std::optional<PoseTrackingParams> tracking;  // the pose source; absent: exact poses
   SceneLines lines;
 
   // `path` resolved against base_dir (absolute paths are kept).

@@ -21,6 +21,10 @@ namespace {
 // The longest trial a scene may ask for, in steps (RunTrial reserves them).
 constexpr double kMaxSteps = 1e7;
 
+// A P_context weight above this is a typo rather than a choice: the paper's
+// are 0.05 to 0.2, and the cost term is the viewpoint distance times their sum.
+constexpr double kMaxContextWeight = 10.0;
+
 void ReadWorld(const YamlReader& r, const Field& world_field, SceneWorld* world) {
   r.CheckMap(world_field, "world", {"ellipses", "map", "mesh", "furniture"});
   int sources = 0, last_line = 0;
@@ -90,12 +94,29 @@ Pose2 ReadPose(const YamlReader& r, const Field& f, const std::string& name) {
   return pose;
 }
 
-void ReadGuidance(const YamlReader& r, const Field& map, SceneGuidance* g) {
-  r.CheckMap(
-      map, "guidance",
-      {"method", "viewpoint", "solver", "viewpoint_distance", "viewpoint_margin", "control_weight",
-       "lookahead", "beta", "c", "gamma", "steps", "horizon", "v_max", "omega_max", "a_max",
-       "alpha_max", "context_sum", "personal_space", "personal_space_weight"});
+// guidance.context_weights: one weight for every turn type (the paper's
+// L-corridor), or [quarter, T, cross, other].
+void ReadContextWeights(const YamlReader& r, const Field& f, std::array<double, 4>* weights) {
+  const char* name = "guidance.context_weights";
+  const char* rule = "in [0, 10]";
+  const auto ok = [](double w) { return w >= 0.0 && w <= kMaxContextWeight; };
+  if (!f.node.IsSequence()) {
+    weights->fill(r.Number(f, name, rule, ok));
+    return;
+  }
+  const Eigen::VectorXd v = r.Vector(f, name, 4, "[quarter, T, cross, other]");
+  for (int k = 0; k < 4; ++k) {
+    const Field element = YamlReader::Element(f, k);
+    if (!ok(v[k])) {
+      r.Fail(element.line, std::string("'") + name + "' must be numbers " + rule + " (got " +
+                               YamlReader::Got(element.node) + ")");
+    }
+    (*weights)[k] = v[k];
+  }
+}
+
+// The guidance section's named choices: method, viewpoint and solver.
+void ReadGuidanceChoices(const YamlReader& r, const Field& map, SceneGuidance* g) {
   if (const Field f = YamlReader::Get(map, "method")) {
     const std::string text = r.String(f, "guidance.method");
     if (!ParseGuidanceMethod(text, &g->method)) {
@@ -116,6 +137,31 @@ void ReadGuidance(const YamlReader& r, const Field& map, SceneGuidance* g) {
       r.Fail(f.line, "'guidance.solver' must be ipopt or structured (got '" + text + "')");
     }
   }
+}
+
+void ReadGuidance(const YamlReader& r, const Field& map, SceneGuidance* g) {
+  r.CheckMap(map, "guidance",
+             {"method",
+              "viewpoint",
+              "solver",
+              "viewpoint_distance",
+              "viewpoint_margin",
+              "control_weight",
+              "lookahead",
+              "beta",
+              "c",
+              "gamma",
+              "steps",
+              "horizon",
+              "v_max",
+              "omega_max",
+              "a_max",
+              "alpha_max",
+              "context_sum",
+              "context_weights",
+              "personal_space",
+              "personal_space_weight"});
+  ReadGuidanceChoices(r, map, g);
   guidance::NmpcParams& p = g->nmpc;
   const auto get = [&](const char* key, double* out, bool positive) {
     if (const Field f = YamlReader::Get(map, key)) {
@@ -145,6 +191,9 @@ void ReadGuidance(const YamlReader& r, const Field& map, SceneGuidance* g) {
   get("a_max", &p.bounds.a_max, true);
   get("alpha_max", &p.bounds.alpha_max, true);
   get("context_sum", &g->context_sum, false);
+  if (const Field f = YamlReader::Get(map, "context_weights")) {
+    ReadContextWeights(r, f, &g->context_weights);
+  }
 }
 
 void ReadHuman(const YamlReader& r, const Field& map, SceneHuman* h) {
@@ -223,11 +272,27 @@ void ReadSim(const YamlReader& r, const Field& map, SceneSim* s) {
   }
 }
 
+// The pose source (PoseTrackingParams): `tracking: {}` is the paper's LPS.
+void ReadTracking(const YamlReader& r, const Field& map, Scene* scene) {
+  r.CheckMap(map, "tracking", {"rate", "noise"});
+  PoseTrackingParams p;
+  if (const Field f = YamlReader::Get(map, "rate")) {
+    p.rate_hz = r.Number(f, "tracking.rate", "in (0, 1000] Hz",
+                         [](double v) { return v > 0.0 && v <= 1000.0; });
+  }
+  if (const Field f = YamlReader::Get(map, "noise")) {
+    p.noise_m =
+        r.Number(f, "tracking.noise", "in [0, 1] m", [](double v) { return v >= 0.0 && v <= 1.0; });
+  }
+  scene->tracking = p;
+}
+
 void ReadScene(const YamlReader& r, const YAML::Node& root_node, Scene* scene) {
   if (root_node.IsNull()) r.Fail(0, "the scene is empty (expected world, goal and start)");
   const Field root{root_node, 0, true};  // a missing top-level key has no line
   r.CheckMap(root, "",
-             {"world", "goal", "start", "guidance", "human", "sim", "uav", "messiness", "render"});
+             {"world", "goal", "start", "guidance", "human", "sim", "uav", "messiness", "render",
+              "tracking"});
   ReadWorld(r, r.Required(root, "world", ""), &scene->world);
   if (const Field f = YamlReader::Get(root, "messiness")) ReadMessiness(r, f, scene);
   if (const Field f = YamlReader::Get(root, "uav")) ReadUav(r, f, &scene->uav);
@@ -235,6 +300,7 @@ void ReadScene(const YamlReader& r, const YAML::Node& root_node, Scene* scene) {
   if (const Field f = YamlReader::Get(root, "guidance")) ReadGuidance(r, f, &scene->guidance);
   if (const Field f = YamlReader::Get(root, "human")) ReadHuman(r, f, &scene->human);
   if (const Field f = YamlReader::Get(root, "sim")) ReadSim(r, f, &scene->sim);
+  if (const Field f = YamlReader::Get(root, "tracking")) ReadTracking(r, f, scene);
   scene->render.eye_height_m = scene->human.eye_height_m;
   if (scene->world_only && !YamlReader::Get(root, "goal") && !YamlReader::Get(root, "start")) {
     return;

@@ -1,6 +1,7 @@
 #include "engine/scene/trial_builder.h"
 
 #include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <functional>
@@ -116,6 +117,7 @@ void ConfigureTrial(const Scene& scene, const Fail& fail, TrialSetup* setup) {
   config.max_time_s = scene.sim.max_time_s;
   config.stall_time_s = scene.sim.stall_time_s;
   config.seed = scene.sim.seed;
+  config.tracking = scene.tracking;
   setup->method = scene.guidance.method;
   setup->handoff.speed_mps = scene.human.cone.speed_mps;
   setup->handoff.dt_s = config.dt_s;
@@ -185,8 +187,11 @@ void RouteOverMap(const Scene& scene, const std::shared_ptr<const guidance::Offl
   *from_human =
       route_from(scene.human_start.position, scene.lines.human_start, "start.human").waypoints;
   if (scene.guidance.method == GuidanceMethod::kContext) {
-    setup->config.context_at = [map](const Eigen::Vector2d& p) {
-      return map->ContextSum(p, guidance::kContextRadiusM, guidance::kContextWeights);
+    double weights[4];
+    std::copy(scene.guidance.context_weights.begin(), scene.guidance.context_weights.end(),
+              weights);
+    setup->config.context_at = [map, weights](const Eigen::Vector2d& p) {
+      return map->ContextSum(p, guidance::kContextRadiusM, weights);
     };
   }
 }

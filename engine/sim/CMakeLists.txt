@@ -1,9 +1,10 @@
 # The trial loop (guided and hand-off), what a trial takes, its evaluation,
-# the choice of NMPC backend and the trajectory log.
+# the choice of NMPC backend, the pose source and the trajectory log.
 evacsim_library(evacsim_sim engine/sim
   evaluation.cc
   failed_solve_recorder.cc
   handoff_trial.cc
+  pose_tracking.cc
   trajectory_log.cc
   trial.cc
   trial_human.cc

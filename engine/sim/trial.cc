@@ -25,6 +25,7 @@ void TrialConfig::Validate() const {
   CheckParameter("exit_radius", exit_radius_m, exit_radius_m > 0.0);
   CheckParameter("sim.stall_time", stall_time_s, stall_time_s >= 0.0);
   CheckParameter("stall_radius", stall_radius_m, stall_radius_m > 0.0);
+  if (tracking) tracking->Validate();
   if (!human_start.position.allFinite() || !std::isfinite(human_start.yaw)) {
     throw std::invalid_argument("start.human is not finite");
   }
@@ -107,6 +108,14 @@ std::optional<double> PathYawAhead(const std::vector<Eigen::Vector2d>& path,
   return Heading(d);
 }
 
+// What the guide knows of the two positions at time t: the pose source's, or
+// with no source the truth itself.
+TrackedPoses Known(std::optional<PoseTracker>& tracker, double t, const Pose2& human,
+                   const State& uav) {
+  if (!tracker) return TrackedPoses{human, uav.head<2>()};
+  return tracker->Observe(t, human, uav.head<2>());
+}
+
 }  // namespace
 
 TrialResult RunTrial(const World& world, const guidance::Route& route, const TrialConfig& config,
@@ -127,7 +136,12 @@ TrialResult RunTrial(const World& world, const guidance::Route& route, const Tri
   const int max_steps = static_cast<int>(std::ceil(config.max_time_s / config.dt_s));
   result.steps.reserve(max_steps + 1);
   State uav = config.uav_start;
-  Pose2 last_seen = human.pose();  // the pair starts together
+  // The physics, sight, attention and the end run on the true poses; the
+  // guide plans from `known`, what the pose source gives (TrialConfig::tracking).
+  std::optional<PoseTracker> tracker;
+  if (config.tracking) tracker.emplace(*config.tracking, config.seed);
+  TrackedPoses known = Known(tracker, 0.0, human.pose(), uav);
+  Pose2 last_seen = known.human;  // the pair starts together
   guidance::NmpcInput input;
   input.context_sum = config.context_sum;
   std::vector<Eigen::Vector2d> trail;  // UAV positions that had sight of the human
@@ -142,17 +156,21 @@ TrialResult RunTrial(const World& world, const guidance::Route& route, const Tri
   for (int i = 0; i < max_steps; ++i) {
     TrialStep step;
     step.t = i * config.dt_s;
-    // 1. Observe: the UAV sees the human with a clear line of sight.
+    // 1. Observe: the UAV sees the human with a clear line of sight, and
+    // then knows their pose as the source gives it.
     step.uav_sees_human = world.UavSeesPerson(uav.head<2>(), human.pose().position);
     if (step.uav_sees_human) {
-      last_seen = human.pose();
-      trail.push_back(uav.head<2>());
+      last_seen = known.human;
+      trail.push_back(known.uav);
     } else if (!input.human_lost) {
       input.rejoin_point = RejoinPoint(world, trail, last_seen.position);
     }
-    // 2. Plan.
+    // 2. Plan, from the UAV's position as the source gives it; its heading,
+    // speed and turn rate stay true (the paper gives the LPS error of
+    // positions only).
     input.initial = uav;
-    if (config.context_at) input.context_sum = config.context_at(uav.head<2>());
+    input.initial.head<2>() = known.uav;
+    if (config.context_at) input.context_sum = config.context_at(known.uav);
     input.human = last_seen.position;
     input.human_yaw = last_seen.yaw;
     input.human_lost = !step.uav_sees_human;
@@ -163,9 +181,9 @@ TrialResult RunTrial(const World& world, const guidance::Route& route, const Tri
     input.viewpoint_reach = SightReach(world, last_seen.position, input.human_yaw,
                                        config.nmpc.viewpoint_distance, config.viewpoint_margin_m);
     input.breaking_deadlock =
-        config.break_deadlocks && watch.Update(config.dt_s, last_seen.position, uav.head<2>());
+        config.break_deadlocks && watch.Update(config.dt_s, last_seen.position, known.uav);
     if (input.breaking_deadlock && input.human_lost) input.rejoin_point = last_seen.position;
-    follower.Update(uav.head<2>(), &input);
+    follower.Update(known.uav, &input);
     const guidance::GuideCommand& cmd = guide.Step(input, config.dt_s);
     step.leg = follower.leg();
     step.status = cmd.status;
@@ -184,6 +202,8 @@ TrialResult RunTrial(const World& world, const guidance::Route& route, const Tri
     step.uav_z = world.UavHeight();
     step.visible = human.saw_agent();
     step.collision = world.UavCollides(uav.head<2>());
+    known = Known(tracker, (i + 1) * config.dt_s, step.human, uav);
+    if (tracker) step.tracked = known;
     visible_steps += step.visible ? 1 : 0;
     result.collisions += step.collision ? 1 : 0;
     result.steps.push_back(step);

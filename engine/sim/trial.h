@@ -8,12 +8,14 @@
 #include <exception>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <utility>
 #include <vector>
 
 #include "engine/common/pose2.h"
 #include "engine/humans/cone_human.h"
 #include "engine/humans/human.h"
+#include "engine/sim/pose_tracking.h"
 #include "engine/sim/solver_kind.h"
 #include "engine/world/world.h"
 #include "guidance/nmpc/deadlock_watch.h"
@@ -60,6 +62,9 @@ struct TrialConfig {
   double stall_time_s = 120.0;
   double stall_radius_m = 0.5;
   std::uint64_t seed = 0;
+  // The pose source (PoseTracker, drawing from `seed`): the guide plans from,
+  // and the steps record, the positions it gives. Unset: the true poses.
+  std::optional<PoseTrackingParams> tracking;
   bool warm_start = true;
   // The backend RunSetupTrial builds (MakeSimulationSolver); RunTrial itself
   // flies the solvers it is given.
@@ -82,6 +87,9 @@ struct TrialStep {
   int iterations = 0;
   double solve_ms = 0.0;
   bool collision = false;
+  // With TrialConfig::tracking: the pose source's positions at the end of
+  // the step, which the next step plans from.
+  std::optional<TrackedPoses> tracked;
 };
 
 struct TrialResult {

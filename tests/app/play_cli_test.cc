@@ -4,9 +4,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -80,13 +82,21 @@ bool Holds(const KeyScript& script, Key key) {
   return false;
 }
 
-// The rows without solve_ms, the one column that is the machine's.
+// The rows without solve_ms, the one column that is the machine's (found by
+// its name: a tracked run has columns after it).
 std::vector<std::string> RowsWithoutSolveMs(const fs::path& csv) {
   std::vector<std::string> rows;
+  int solve_ms = -1;
   for (const std::string& line : Lines(ReadText(csv))) {
-    const std::size_t iterations = line.rfind(',');
-    const std::size_t solve_ms = line.rfind(',', iterations - 1);
-    rows.push_back(line.substr(0, solve_ms) + line.substr(iterations));
+    std::vector<std::string> cells;
+    std::stringstream in(line);
+    for (std::string cell; std::getline(in, cell, ',');) cells.push_back(cell);
+    if (solve_ms < 0)
+      solve_ms = int(std::find(cells.begin(), cells.end(), "solve_ms") - cells.begin());
+    if (solve_ms < int(cells.size())) cells.erase(cells.begin() + solve_ms);
+    std::string row;
+    for (const std::string& c : cells) row += c + ",";
+    rows.push_back(row);
   }
   return rows;
 }

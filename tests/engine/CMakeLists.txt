@@ -30,6 +30,8 @@ evacsim_test_labels(engine_tests
     Trial.AWalkingPersonIsNeverStalledEvenWithAShortStallTime
     Trial.TheViewpointLiesAlongTheWayAheadWhileThePersonFacesBack
     TrialOnMap*.*
+    TrialTracking.*
+    TrialContext.*
     TrialSightReach.FacingAWallOneAndAHalfMetresAheadTheReachIsOneMetre
     TrialSightReach.TheReachIsTheClearSightLessTheMarginUpToRAndNeverBelowZero
     TrialSightReach.InOpenSpaceTheReachIsR

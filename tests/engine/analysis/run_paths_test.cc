@@ -54,6 +54,30 @@ TEST(RunPaths, ARunFoldersRobotIsItsUav) {
   EXPECT_EQ(run.human[0], (PathPoint{1.0, 2.0}));
 }
 
+// A run with a pose source (a scene with `tracking:`) is analysed on what the
+// source gave, as the paper's LPS logs were; without those columns, on the
+// true poses.
+TEST(RunPaths, ATrackedRunFolderIsReadFromItsTrackedColumns) {
+  const TempDir dir;
+  WriteText(dir.path() / "trajectory.csv",
+            "t,human_x,human_y,uav_x,uav_y,iterations,tracked_human_x,tracked_human_y,"
+            "tracked_uav_x,tracked_uav_y\n"
+            "0.1,1,2,3,4,8,1.05,1.95,3.1,4.0\n"
+            "0.2,1.5,2,3.5,4,7,1.45,2.08,3.44,3.91\n");
+  const RunPaths run = ReadRunPaths(dir.path());
+  ASSERT_EQ(run.t.size(), 2u);
+  EXPECT_EQ(run.t[1], 0.2);
+  EXPECT_EQ(run.human[0], (PathPoint{1.05, 1.95}));
+  EXPECT_EQ(run.human[1], (PathPoint{1.45, 2.08}));
+  EXPECT_EQ(run.robot[0], (PathPoint{3.1, 4.0}));
+  EXPECT_EQ(run.robot[1], (PathPoint{3.44, 3.91}));
+  // A tracked log that lacks one of the four is an error, not the truth.
+  WriteText(dir.path() / "trajectory.csv",
+            "t,human_x,human_y,uav_x,uav_y,tracked_human_x,tracked_human_y,tracked_uav_x\n"
+            "0.1,1,2,3,4,1,2,3\n0.2,1,2,3,4,1,2,3\n");
+  EXPECT_THAT(ErrorOf(dir.path()), HasSubstr("no column tracked_uav_y"));
+}
+
 TEST(RunPaths, BadInputIsOneLineNamingTheFile) {
   const TempDir dir;
   const auto file = dir.path() / "log.csv";

@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <array>
 #include <map>
 #include <string>
 #include <vector>
@@ -69,6 +70,9 @@ TEST(Scene, OpenAreaSpellsOutTheDefaults) {
   EXPECT_EQ(t.solver, kDefaultSolver);
   EXPECT_EQ(scene.sim.stall_time_s, t.stall_time_s);
   EXPECT_EQ(scene.guidance.context_sum, t.context_sum);
+  EXPECT_EQ(scene.guidance.context_weights, SceneGuidance{}.context_weights);
+  EXPECT_FALSE(scene.tracking);  // shown commented out: absent is exact poses
+  EXPECT_FALSE(t.tracking);
   EXPECT_EQ(scene.sim.dt_s, t.dt_s);
   EXPECT_EQ(scene.sim.max_time_s, t.max_time_s);
   EXPECT_EQ(scene.sim.seed, t.seed);
@@ -196,6 +200,40 @@ TEST(Scene, ReadsEveryParameter) {
   EXPECT_FALSE(setup.world->IsFree(Eigen::Vector2d(9.0, -1.0)));
 }
 
+// guidance.context_weights, one number or four, and the pose source: as
+// written, into the trial's configuration; absent, the paper's four weights
+// and exact poses.
+TEST(Scene, ReadsTheContextWeightsAndThePoseSource) {
+  TempDir dir;
+  const std::string base =
+      "world: {ellipses: [{center: [0, 0], axes: [10, 5]}]}\n"
+      "goal: [8, 0]\n"
+      "start: {human: [-8, 0, 0], uav: [-7, 0, 0]}\n";
+  const Scene plain = LoadScene(dir.Write("plain.yaml", base));
+  EXPECT_EQ(plain.guidance.context_weights, (std::array<double, 4>{0.05, 0.10, 0.15, 0.20}));
+  EXPECT_FALSE(plain.tracking);
+  EXPECT_FALSE(MakeTrialSetup(plain).config.tracking);
+
+  const Scene four =
+      LoadScene(dir.Write("four.yaml", base + "guidance: {context_weights: [0.1, 0.2, 0.3, 0.4]}\n"
+                                              "tracking: {rate: 5, noise: 0.05}\n"));
+  EXPECT_EQ(four.guidance.context_weights, (std::array<double, 4>{0.1, 0.2, 0.3, 0.4}));
+  ASSERT_TRUE(four.tracking);
+  EXPECT_EQ(four.tracking->rate_hz, 5.0);
+  EXPECT_EQ(four.tracking->noise_m, 0.05);
+  const TrialSetup setup = MakeTrialSetup(four);
+  ASSERT_TRUE(setup.config.tracking);
+  EXPECT_EQ(setup.config.tracking->rate_hz, 5.0);
+  EXPECT_EQ(setup.config.tracking->noise_m, 0.05);
+
+  const Scene one =
+      LoadScene(dir.Write("one.yaml", base + "guidance: {context_weights: 0.1}\ntracking: {}\n"));
+  EXPECT_EQ(one.guidance.context_weights, (std::array<double, 4>{0.1, 0.1, 0.1, 0.1}));
+  ASSERT_TRUE(one.tracking);  // an empty section is the paper's LPS
+  EXPECT_EQ(one.tracking->rate_hz, 10.0);
+  EXPECT_EQ(one.tracking->noise_m, 0.1);
+}
+
 // A bad scene: which line of kBase to change (1-based; 0 appends one), the
 // new text, and the message that must follow "FILE:LINE: ".
 struct BadCase {
@@ -259,6 +297,30 @@ const BadCase kBadCases[] = {
      "'guidance.solver' must be ipopt or structured (got 'foo')"},
     {"SolverNotAName", 11, "  solver: [ipopt]", 11,
      "'guidance.solver' must be a name (got a list of 1)"},
+    {"ThreeContextWeights", 11, "  context_weights: [0.1, 0.2, 0.3]", 11,
+     "'guidance.context_weights' must be [quarter, T, cross, other], a list of 4 numbers (got a "
+     "list of 3)"},
+    {"NegativeContextWeight", 11, "  context_weights: [0.1, -0.2, 0.3, 0.4]", 11,
+     "'guidance.context_weights' must be numbers in [0, 10] (got '-0.2')"},
+    {"ContextWeightOnItsOwnLine", 11,
+     "  context_weights:\n    - 0.1\n    - 0.2\n    - 0.3\n    - 11", 15,
+     "'guidance.context_weights' must be numbers in [0, 10] (got '11')"},
+    {"ContextWeightTooLarge", 11, "  context_weights: 11", 11,
+     "'guidance.context_weights' must be in [0, 10] (got '11')"},
+    {"ContextWeightNotANumber", 11, "  context_weights: heavy", 11,
+     "'guidance.context_weights' must be a number (got 'heavy')"},
+    {"ContextWeightNaN", 11, "  context_weights: [0.1, .nan, 0.1, 0.1]", 11,
+     "'guidance.context_weights[1]' must be a finite number (got '.nan')"},
+    {"ZeroTrackingRate", 0, "tracking: {rate: 0}", 14,
+     "'tracking.rate' must be in (0, 1000] Hz (got '0')"},
+    {"TrackingNoiseTooLarge", 0, "tracking: {noise: 2}", 14,
+     "'tracking.noise' must be in [0, 1] m (got '2')"},
+    {"NegativeTrackingNoise", 0, "tracking: {rate: 10, noise: -0.1}", 14,
+     "'tracking.noise' must be in [0, 1] m (got '-0.1')"},
+    {"UnknownTrackingKey", 0, "tracking: {rate: 10, nosie: 0.1}", 14,
+     "unknown key 'nosie' in 'tracking' (did you mean 'noise'?)"},
+    {"TrackingNotAMapping", 0, "tracking: lps", 14,
+     "'tracking' must be a mapping of keys to values"},
     {"NegativePersonalSpace", 11, "  personal_space: -1", 11,
      "'guidance.personal_space' must be >= 0 (got '-1')"},
     {"NegativeStallTime", 13, "  stall_time: -5", 13, "'sim.stall_time' must be >= 0 (got '-5')"},

@@ -56,5 +56,26 @@ TEST(TrajectoryCsv, HeaderThenOneRowPerStepAtTheEndOfTheStep) {
   EXPECT_EQ(Split(lines[1], ',')[11], "0");
 }
 
+// A tracked trial's rows end with the pose source's positions; the columns
+// before them are the untracked file's.
+TEST(TrajectoryCsv, TrackedStepsAddTheTrackedPositionsAtTheEnd) {
+  std::vector<TrialStep> steps(2);
+  steps[1].t = 0.1;
+  steps[1].human.position = {1.25, -2.5};
+  steps[1].uav << 3.0, 4.0, -1.0, 1.5, 0.25;
+  const std::string untracked = FormatTrajectoryCsv(steps, 0.1);
+  for (TrialStep& s : steps) s.tracked = TrackedPoses{};
+  steps[1].tracked->human.position = {1.3125, -2.4375};
+  steps[1].tracked->uav = {2.9375, 4.0625};
+  const std::vector<std::string> lines = Split(FormatTrajectoryCsv(steps, 0.1), '\n');
+  const std::vector<std::string> before = Split(untracked, '\n');
+  ASSERT_EQ(lines.size(), 3u);
+  EXPECT_EQ(lines[0], before[0] + ",tracked_human_x,tracked_human_y,tracked_uav_x,tracked_uav_y");
+  EXPECT_EQ(lines[0], std::string(kTrajectoryCsvHeader) + "," + kTrackedCsvColumns);
+  EXPECT_EQ(lines[2], before[2] + ",1.3125,-2.4375,2.9375,4.0625");
+  EXPECT_EQ(lines[1], before[1] + ",0.0000,0.0000,0.0000,0.0000");
+  EXPECT_EQ(before[0], kTrajectoryCsvHeader);  // untracked: no such columns
+}
+
 }  // namespace
 }  // namespace evacsim::engine

@@ -4,9 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <memory>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -15,6 +18,7 @@
 #include "engine/humans/handoff_follower.h"
 #include "engine/scene/scene.h"
 #include "engine/scene/trial_builder.h"
+#include "engine/sim/evaluation.h"
 #include "engine/sim/trajectory_log.h"
 #include "engine/world/grid_world.h"
 #include "guidance/mapping/occupancy_grid.h"
@@ -168,6 +172,112 @@ TEST(Trial, TheViewpointLiesAlongTheWayAheadWhileThePersonFacesBack) {
       Eigen::Vector2d(3.0, 0.0) + 2.0 * Eigen::Vector2d(1.0, 1.0).normalized();
   EXPECT_TRUE(first_viewpoint("0.785398", true).isApprox(ne, 1e-5));
   EXPECT_TRUE(first_viewpoint("0.785398", false).isApprox(ne, 1e-5));
+}
+
+// A pose source without error that samples every step tells the guide the
+// truth: the trial is the untracked one step for step, and what it records as
+// tracked is the true positions.
+TEST(TrialTracking, AnExactSourceAtTheControlRateFliesTheUntrackedTrial) {
+  const Scene scene = LoadScene(std::string(EVACSIM_SOURCE_DIR) + "/scenes/open_area.yaml");
+  TrialSetup setup = MakeTrialSetup(scene);
+  const TrialResult plain =
+      RunTrial(*setup.world, setup.route, setup.config, guidance::MakeStructuredSolver());
+  setup.config.tracking = PoseTrackingParams{10.0, 0.0};
+  const TrialResult tracked =
+      RunTrial(*setup.world, setup.route, setup.config, guidance::MakeStructuredSolver());
+  EXPECT_TRUE(plain.reached);
+  ASSERT_EQ(tracked.steps.size(), plain.steps.size());
+  for (size_t i = 0; i < plain.steps.size(); ++i) {
+    const TrialStep& s = tracked.steps[i];
+    ASSERT_FALSE(plain.steps[i].tracked) << i;
+    ASSERT_EQ(s.human.position, plain.steps[i].human.position) << i;
+    ASSERT_EQ(s.uav, plain.steps[i].uav) << i;
+    ASSERT_TRUE(s.tracked) << i;
+    ASSERT_EQ(s.tracked->human.position, s.human.position) << i;
+    ASSERT_EQ(s.tracked->human.yaw, s.human.yaw) << i;
+    ASSERT_EQ(s.tracked->uav, s.uav.head<2>()) << i;
+  }
+}
+
+// The columns of a trajectory.csv, by name.
+std::map<std::string, std::vector<double>> CsvColumns(const std::string& csv) {
+  std::istringstream in(csv);
+  std::string line, cell;
+  std::getline(in, line);
+  std::vector<std::string> names;
+  for (std::istringstream header(line); std::getline(header, cell, ',');) names.push_back(cell);
+  std::map<std::string, std::vector<double>> columns;
+  while (std::getline(in, line)) {
+    std::istringstream row(line);
+    for (size_t k = 0; k < names.size() && std::getline(row, cell, ','); ++k) {
+      columns[names[k]].push_back(std::strtod(cell.c_str(), nullptr));  // 0 for a name
+    }
+  }
+  return columns;
+}
+
+// The paper's real corridor as its scene has it, with the LPS: the person is
+// guided round the turn to the exit, and the log's tracked positions are the
+// true ones within the source's 0.1 m on each axis, but not the true ones.
+// (Collisions are not asserted: a UAV that believes itself 0.1 m from where
+// it is can graze the wall, as in 2 of seeds 1-20; seed 1 does not.)
+TEST(TrialTracking, TheLCorridorWithItsLpsReachesTheExitAndLogsTheTrackedPositions) {
+  WorldModel model;
+  const Scene scene =
+      LoadScene(std::string(EVACSIM_SOURCE_DIR) + "/scenes/corridor_l.yaml", &model);
+  ASSERT_TRUE(scene.tracking);
+  EXPECT_EQ(scene.tracking->rate_hz, 10.0);
+  EXPECT_EQ(scene.tracking->noise_m, 0.1);
+  const TrialSetup setup = MakeTrialSetup(scene, model);
+  const TrialResult r = RunSetupTrial(setup);
+  EXPECT_TRUE(r.reached);
+  EXPECT_GT(r.attention_rate, 0.9);
+  EXPECT_GT(r.steps.back().human.position.y(), 3.0);  // round the turn
+  ::testing::Test::RecordProperty("tmt_s", std::to_string(r.tmt_s));
+  ::testing::Test::RecordProperty("collisions", r.collisions);
+  std::map<std::string, std::vector<double>> log =
+      CsvColumns(FormatTrajectoryCsv(r.steps, setup.config.dt_s));
+  ASSERT_EQ(log["tracked_uav_y"].size(), r.steps.size());
+  constexpr double kRounding = 1e-4;  // both columns are written to 0.1 mm
+  int off = 0;
+  const int rows = static_cast<int>(r.steps.size());
+  for (const char* axis : {"human_x", "human_y", "uav_x", "uav_y"}) {
+    const std::vector<double>& truth = log[axis];
+    const std::vector<double>& tracked = log[std::string("tracked_") + axis];
+    for (int i = 0; i < rows; ++i) {
+      EXPECT_LE(std::abs(tracked[i] - truth[i]), 0.1 + kRounding) << axis << " row " << i;
+      off += std::abs(tracked[i] - truth[i]) > 1e-3 ? 1 : 0;
+    }
+  }
+  EXPECT_GT(off, 0.9 * 4 * rows) << "the tracked positions are mostly the true ones";
+}
+
+// The corridor's one weight for every turn, the paper's 0.1, is what the
+// trial's context sum is made of: at its one turn (a quarter turn) twice the
+// 2D maps' 0.05.
+TEST(TrialContext, TheLCorridorsWeightOfATenthIsTheContextSumTheGuideIsGiven) {
+  WorldModel model;
+  Scene scene = LoadScene(std::string(EVACSIM_SOURCE_DIR) + "/scenes/corridor_l.yaml", &model);
+  EXPECT_EQ(scene.guidance.context_weights, (std::array<double, 4>{0.1, 0.1, 0.1, 0.1}));
+  ASSERT_EQ(model.map->turns().size(), 1u);
+  ASSERT_EQ(model.map->turns()[0].type, guidance::TurnType::kQuarter);
+  const Eigen::Vector2d turn = model.map->turns()[0].position;
+  const auto largest_sum = [&](const Scene& s, double* at_turn) {
+    const TrialSetup setup = MakeTrialSetup(s, model);
+    *at_turn = setup.config.context_at(turn);
+    double largest = 0.0;
+    RunTrial(*setup.world, setup.route, setup.config, guidance::MakeStructuredSolver(),
+             [&](const guidance::Guide& guide, const TrialStep&) {
+               largest = std::max(largest, guide.problem().input().context_sum);
+             });
+    return largest;
+  };
+  double fixed_at_turn = 0.0, paper_at_turn = 0.0;
+  EXPECT_DOUBLE_EQ(largest_sum(scene, &fixed_at_turn), 0.1);
+  EXPECT_DOUBLE_EQ(fixed_at_turn, 0.1);
+  scene.guidance.context_weights = SceneGuidance{}.context_weights;
+  EXPECT_DOUBLE_EQ(largest_sum(scene, &paper_at_turn), 0.05);
+  EXPECT_DOUBLE_EQ(paper_at_turn, 0.05);
 }
 
 TEST(Trial, ANegativeStallTimeIsRejectedNamingIt) {
