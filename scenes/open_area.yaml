@@ -59,6 +59,7 @@ guidance:
   context_sum: 0.0         # sum of P_context of turning points in range (none in a hall)
   context_weights: [0.05, 0.10, 0.15, 0.20]  # map and mesh worlds: P_context of a quarter,
                            # T, cross and other turn; one number gives all four the same
+  context_radius: 3.0      # m: the turns within this distance of the UAV are summed
 
 # The simulated person: a cone of view with line of sight. Seeing the UAV more
 # than stop_distance away, they walk toward it; otherwise they turn to scan.

@@ -1,5 +1,6 @@
 #include "engine/scene/mesh_world_builder.h"
 
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -112,7 +113,11 @@ MeshWorldParts BuildMeshWorldParts(const Scene& scene) {
 WorldModel BuildMeshWorldModel(const Scene& scene) {
   MeshWorldParts parts = BuildMeshWorldParts(scene);
   guidance::OfflineMapParams map_params;
-  map_params.uav_radius_m = scene.uav.radius_m;
+  // With a pose source the UAV may be up to noise * sqrt(2) from where it
+  // plans to be: the planner keeps that much further from the walls, so that
+  // the sphere itself (world.uav_radius_m) stays clear.
+  map_params.uav_radius_m =
+      scene.uav.radius_m + (scene.tracking ? std::sqrt(2.0) * scene.tracking->noise_m : 0.0);
   std::shared_ptr<const guidance::OfflineMap> map;
   try {
     map = std::make_shared<const guidance::OfflineMap>(parts.flat->grid, map_params);

@@ -15,7 +15,8 @@
 //              personal_space, personal_space_weight,
 //              lookahead, beta, c, gamma, steps, horizon, v_max, omega_max,
 //              a_max, alpha_max, context_sum,
-//              context_weights: w or [quarter, T, cross, other]}   (map and mesh worlds)
+//              context_weights: w or [quarter, T, cross, other], context_radius}
+//                                                           (map and mesh worlds)
 //   human:    {model: cone|vision|keys, keys_file, fov_deg, range, speed, stop_distance,
 //              scan_rate, turn_rate, perception_rate, eye_height}
 //   sim:      {dt, max_time, stall_time, seed}
@@ -111,6 +112,8 @@ struct SceneGuidance {
   std::array<double, 4> context_weights = {
       guidance::kContextWeights[0], guidance::kContextWeights[1], guidance::kContextWeights[2],
       guidance::kContextWeights[3]};
+  // R: the turns within this distance of the UAV are summed (the paper gives none).
+  double context_radius_m = guidance::kContextRadiusM;
 };
 
 struct SceneHuman {

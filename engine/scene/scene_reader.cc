@@ -159,6 +159,7 @@ void ReadGuidance(const YamlReader& r, const Field& map, SceneGuidance* g) {
               "alpha_max",
               "context_sum",
               "context_weights",
+              "context_radius",
               "personal_space",
               "personal_space_weight"});
   ReadGuidanceChoices(r, map, g);
@@ -191,6 +192,7 @@ void ReadGuidance(const YamlReader& r, const Field& map, SceneGuidance* g) {
   get("a_max", &p.bounds.a_max, true);
   get("alpha_max", &p.bounds.alpha_max, true);
   get("context_sum", &g->context_sum, false);
+  get("context_radius", &g->context_radius_m, true);
   if (const Field f = YamlReader::Get(map, "context_weights")) {
     ReadContextWeights(r, f, &g->context_weights);
   }

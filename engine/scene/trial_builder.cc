@@ -190,8 +190,9 @@ void RouteOverMap(const Scene& scene, const std::shared_ptr<const guidance::Offl
     double weights[4];
     std::copy(scene.guidance.context_weights.begin(), scene.guidance.context_weights.end(),
               weights);
-    setup->config.context_at = [map, weights](const Eigen::Vector2d& p) {
-      return map->ContextSum(p, guidance::kContextRadiusM, weights);
+    const double radius = scene.guidance.context_radius_m;
+    setup->config.context_at = [map, weights, radius](const Eigen::Vector2d& p) {
+      return map->ContextSum(p, radius, weights);
     };
   }
 }

@@ -211,13 +211,16 @@ TEST(Scene, ReadsTheContextWeightsAndThePoseSource) {
       "start: {human: [-8, 0, 0], uav: [-7, 0, 0]}\n";
   const Scene plain = LoadScene(dir.Write("plain.yaml", base));
   EXPECT_EQ(plain.guidance.context_weights, (std::array<double, 4>{0.05, 0.10, 0.15, 0.20}));
+  EXPECT_EQ(plain.guidance.context_radius_m, 3.0);
   EXPECT_FALSE(plain.tracking);
   EXPECT_FALSE(MakeTrialSetup(plain).config.tracking);
 
   const Scene four =
-      LoadScene(dir.Write("four.yaml", base + "guidance: {context_weights: [0.1, 0.2, 0.3, 0.4]}\n"
+      LoadScene(dir.Write("four.yaml", base + "guidance: {context_weights: [0.1, 0.2, 0.3, 0.4], "
+                                              "context_radius: 8}\n"
                                               "tracking: {rate: 5, noise: 0.05}\n"));
   EXPECT_EQ(four.guidance.context_weights, (std::array<double, 4>{0.1, 0.2, 0.3, 0.4}));
+  EXPECT_EQ(four.guidance.context_radius_m, 8.0);
   ASSERT_TRUE(four.tracking);
   EXPECT_EQ(four.tracking->rate_hz, 5.0);
   EXPECT_EQ(four.tracking->noise_m, 0.05);
@@ -311,6 +314,8 @@ const BadCase kBadCases[] = {
      "'guidance.context_weights' must be a number (got 'heavy')"},
     {"ContextWeightNaN", 11, "  context_weights: [0.1, .nan, 0.1, 0.1]", 11,
      "'guidance.context_weights[1]' must be a finite number (got '.nan')"},
+    {"ZeroContextRadius", 11, "  context_radius: 0", 11,
+     "'guidance.context_radius' must be > 0 (got '0')"},
     {"ZeroTrackingRate", 0, "tracking: {rate: 0}", 14,
      "'tracking.rate' must be in (0, 1000] Hz (got '0')"},
     {"TrackingNoiseTooLarge", 0, "tracking: {noise: 2}", 14,

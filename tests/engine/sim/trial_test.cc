@@ -278,6 +278,11 @@ TEST(TrialContext, TheLCorridorsWeightOfATenthIsTheContextSumTheGuideIsGiven) {
   scene.guidance.context_weights = SceneGuidance{}.context_weights;
   EXPECT_DOUBLE_EQ(largest_sum(scene, &paper_at_turn), 0.05);
   EXPECT_DOUBLE_EQ(paper_at_turn, 0.05);
+  // R: 5 m back along the corridor the turn is out of the default 3 m, in 6 m.
+  const Eigen::Vector2d back = turn - Eigen::Vector2d(5.0, 0.0);
+  EXPECT_EQ(MakeTrialSetup(scene, model).config.context_at(back), 0.0);
+  scene.guidance.context_radius_m = 6.0;
+  EXPECT_DOUBLE_EQ(MakeTrialSetup(scene, model).config.context_at(back), 0.05);
 }
 
 TEST(Trial, ANegativeStallTimeIsRejectedNamingIt) {
