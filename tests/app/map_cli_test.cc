@@ -43,10 +43,6 @@ using evacsim::testing::TempDir;
 
 using evacsim::testing::WriteText;
 
-std::string Quote(const fs::path& p) {
-  return evacsim::testing::Quote(p.string());
-}
-
 // A coordinate as a command-line word that reads back as the same double.
 std::string Number(double v) {
   char buf[40];

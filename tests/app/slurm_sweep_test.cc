@@ -27,16 +27,13 @@ using ::testing::StartsWith;
 using evacsim::testing::Evacsim;
 using evacsim::testing::Lines;
 using evacsim::testing::Output;
+using evacsim::testing::Quote;
 using evacsim::testing::ReadText;
 using evacsim::testing::RunCommand;
 using evacsim::testing::SlurmCluster;
 using evacsim::testing::TempDir;
 using evacsim::testing::TrialNumbers;
 using evacsim::testing::WithoutTiming;
-
-std::string Quote(const fs::path& p) {
-  return evacsim::testing::Quote(p.string());
-}
 
 // Exits 2 with one line on stderr starting with `start`, and writes nothing.
 void ExpectOneLineError(const Output& o, const std::string& start, const fs::path& out) {

@@ -35,14 +35,11 @@ using evacsim::testing::Fields;
 using evacsim::testing::Lines;
 using evacsim::testing::ListDir;
 using evacsim::testing::Output;
+using evacsim::testing::Quote;
 using evacsim::testing::ReadText;
 using evacsim::testing::TempDir;
 using evacsim::testing::TrialNumbers;
 using evacsim::testing::WithoutTiming;
-
-std::string Quote(const fs::path& p) {
-  return evacsim::testing::Quote(p.string());
-}
 
 using evacsim::testing::WriteText;
 
@@ -307,6 +304,37 @@ TEST(TrialsCli, ResumeRunsOnlyTheTrialsAStoppedSweepHadNotFinished) {
   EXPECT_EQ(ListDir(out / "runs" / "context"), ListDir(whole / "runs" / "context"));
 }
 
+// The same, for real: a sweep killed (SIGKILL, no chance to tidy up) once
+// its journal has three rows, then resumed.
+TEST(TrialsCli, ASweepKilledPartWayIsResumedToTheWholeSweep) {
+  const TempDir dir;
+  const fs::path scene = WriteTinyScene(dir), whole = dir / "whole", out = dir / "out";
+  const std::string args = "trials " + Quote(scene) + " --starts 6 --min-distance 5 --jobs 1";
+  const Output full = Evacsim(args + " --out " + Quote(whole));
+  ASSERT_EQ(full.exit_code, 0) << full.err;
+  const std::string journal = Quote(out / "results.partial.csv");
+  const Output killed = evacsim::testing::RunCommand(
+      "(" + Quote(EVACSIM_BINARY) + " " + args + " --out " + Quote(out) +
+      " & pid=$!; for i in $(seq 600); do n=$(cat " + journal +
+      " 2>/dev/null | wc -l); [ \"$n\" -ge 4 ] && break; sleep 0.01; done; kill -9 $pid; "
+      "wait $pid; echo killed after $n lines)");
+  ASSERT_THAT(killed.out, StartsWith("killed after ")) << killed.err;
+  ASSERT_TRUE(fs::exists(out / "results.partial.csv")) << killed.out;
+  EXPECT_FALSE(fs::exists(out / "results.csv")) << "the sweep finished before the kill";
+  const size_t kept = Lines(ReadText(out / "results.partial.csv")).size() - 1;
+  ASSERT_GE(kept, 3u);
+  ASSERT_LT(kept, 18u);
+  const Output resumed = Evacsim(args + " --resume --out " + Quote(out));
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_THAT(Lines(resumed.err)[0], HasSubstr("resuming after " + std::to_string(kept)));
+  EXPECT_EQ(WithoutTiming(ReadText(out / "results.csv")),
+            WithoutTiming(ReadText(whole / "results.csv")));
+  EXPECT_EQ(ListDir(out), kSweepFiles);
+  for (const char* method : {"context", "no-context", "hand-off"}) {
+    EXPECT_EQ(ListDir(out / "runs" / method), ListDir(whole / "runs" / method)) << method;
+  }
+}
+
 // ---------------------------------------------------------------- bad input
 
 // A failure: non-zero exit, one line on stderr starting "evacsim: " with each
@@ -455,7 +483,8 @@ TEST(TrialsCliBadInput, BadMessinessRepeatResumeAndKeys) {
   WriteText(out / "results.partial.csv", other);
   const Output o = Evacsim(TrialsArgs(scene, "--resume", out));
   EXPECT_NE(o.exit_code, 0);
-  EXPECT_THAT(o.err, HasSubstr("trial 0 (s.yaml zero start 0 context seed 11) is not this sweep's"));
+  EXPECT_THAT(o.err,
+              HasSubstr("trial 0 (s.yaml zero start 0 context seed 11) is not this sweep's"));
   EXPECT_EQ(ReadText(out / "results.partial.csv"), other);
 }
 
