@@ -52,6 +52,10 @@ fs::path WriteShortCorridor(const TempDir& dir) {
   Replace("file: ../assets/", "file: " + kSource + "/assets/", &yaml);
   Replace("sim: {dt: 0.1, max_time: 600.0, seed: 1}",
           "sim: {dt: 0.1, max_time: 8.0, stall_time: 0, seed: 1}", &yaml);
+  // Exact poses: with the LPS-like source the guide falls back to Ipopt, and
+  // under heavy load a live session's Ipopt iteration counts have differed
+  // from its replay's by a few in one step (the poses the same).
+  Replace("tracking: {rate: 10, noise: 0.1}", "", &yaml);
   const fs::path scene = dir / "corridor.yaml";
   WriteText(scene, yaml);
   return scene;
