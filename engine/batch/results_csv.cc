@@ -39,15 +39,30 @@ class Cell {
     const auto [end, ec] = std::from_chars(text_.data(), text_.data() + text_.size(), *v);
     return ec == std::errc() && end == text_.data() + text_.size();
   }
+  // A finite number: no row of a sweep holds NaN or infinity.
   double Number() const {
     double v = 0.0;
-    if (!Parse(&v)) Fail("column " + std::string(column_) + ": not a number ('" + text_ + "')");
+    if (!Parse(&v)) Fail(Column() + "not a number ('" + Shown() + "')");
+    if (!std::isfinite(v)) Fail(Column() + "not a finite number ('" + Shown() + "')");
     return v;
   }
-  long long Integer() const {
+  // A trial number, start index or count: 0 to INT_MAX, never truncated.
+  int Count() const {
     long long v = 0;
-    if (!Parse(&v)) Fail("column " + std::string(column_) + ": not an integer ('" + text_ + "')");
-    return v;
+    const auto [end, ec] = std::from_chars(text_.data(), text_.data() + text_.size(), v);
+    const bool whole = end == text_.data() + text_.size() && !text_.empty();
+    if (!whole || (ec != std::errc() && ec != std::errc::result_out_of_range)) {
+      Fail(Column() + "not an integer ('" + Shown() + "')");
+    }
+    if (ec != std::errc() || v < 0 || v > std::numeric_limits<int>::max()) {
+      Fail(Column() + "must be from 0 to " + std::to_string(std::numeric_limits<int>::max()) +
+           " (got " + Shown() + ")");
+    }
+    return int(v);
+  }
+  bool Flag() const {
+    if (text_ != "0" && text_ != "1") Fail(Column() + "must be 0 or 1 (got '" + Shown() + "')");
+    return text_ == "1";
   }
   std::optional<double> Optional() const {
     if (text_.empty()) return std::nullopt;
@@ -55,6 +70,9 @@ class Cell {
   }
 
  private:
+  std::string Column() const { return "column " + std::string(column_) + ": "; }
+  std::string Shown() const { return text_.size() <= 24 ? text_ : text_.substr(0, 24) + "..."; }
+
   const std::string& text_;
   const char* column_;
   const std::string& where_;
@@ -70,7 +88,7 @@ struct Column {
 
 const Column kColumns[] = {
     {"trial", [](const TrialRow& r) { return std::to_string(r.trial); },
-     [](const Cell& c, TrialRow* r) { r->trial = int(c.Integer()); }},
+     [](const Cell& c, TrialRow* r) { r->trial = c.Count(); }},
     {"scene", [](const TrialRow& r) { return r.scene; },
      [](const Cell& c, TrialRow* r) { r->scene = c.text(); }},
     {"messiness", [](const TrialRow& r) { return std::string(ToString(r.messiness)); },
@@ -84,7 +102,7 @@ const Column kColumns[] = {
        if (!ParseGuidanceMethod(c.text(), &r->method)) c.Fail("unknown method '" + c.text() + "'");
      }},
     {"start", [](const TrialRow& r) { return std::to_string(r.start); },
-     [](const Cell& c, TrialRow* r) { r->start = int(c.Integer()); }},
+     [](const Cell& c, TrialRow* r) { r->start = c.Count(); }},
     {"seed", [](const TrialRow& r) { return std::to_string(r.seed); },
      [](const Cell& c, TrialRow* r) {
        if (!c.Parse(&r->seed)) c.Fail("bad seed");
@@ -104,13 +122,13 @@ const Column kColumns[] = {
     {"exit_distance_m", [](const TrialRow& r) { return Number(r.exit_distance_m); },
      [](const Cell& c, TrialRow* r) { r->exit_distance_m = c.Number(); }},
     {"reached", [](const TrialRow& r) { return std::string(r.summary.reached ? "1" : "0"); },
-     [](const Cell& c, TrialRow* r) { r->summary.reached = c.Integer() != 0; }},
+     [](const Cell& c, TrialRow* r) { r->summary.reached = c.Flag(); }},
     {"tmt_s", [](const TrialRow& r) { return Number(r.summary.tmt_s); },
      [](const Cell& c, TrialRow* r) { r->summary.tmt_s = c.Number(); }},
     {"attention_rate", [](const TrialRow& r) { return Optional(r.summary.attention_rate); },
      [](const Cell& c, TrialRow* r) { r->summary.attention_rate = c.Optional(); }},
     {"collisions", [](const TrialRow& r) { return std::to_string(r.summary.collisions); },
-     [](const Cell& c, TrialRow* r) { r->summary.collisions = int(c.Integer()); }},
+     [](const Cell& c, TrialRow* r) { r->summary.collisions = c.Count(); }},
     {"geodesic_m",
      [](const TrialRow& r) {
        return std::isfinite(r.summary.geodesic_m) ? Number(r.summary.geodesic_m) : std::string();
@@ -125,33 +143,33 @@ const Column kColumns[] = {
     {"mpc_p95_ms", [](const TrialRow& r) { return Number(r.summary.mpc_p95_ms); },
      [](const Cell& c, TrialRow* r) { r->summary.mpc_p95_ms = c.Number(); }},
     {"steps", [](const TrialRow& r) { return std::to_string(r.summary.steps); },
-     [](const Cell& c, TrialRow* r) { r->summary.steps = int(c.Integer()); }},
+     [](const Cell& c, TrialRow* r) { r->summary.steps = c.Count(); }},
     {"solves", [](const TrialRow& r) { return std::to_string(r.summary.solves); },
-     [](const Cell& c, TrialRow* r) { r->summary.solves = int(c.Integer()); }},
+     [](const Cell& c, TrialRow* r) { r->summary.solves = c.Count(); }},
     {"fallbacks", [](const TrialRow& r) { return std::to_string(r.summary.fallbacks); },
-     [](const Cell& c, TrialRow* r) { r->summary.fallbacks = int(c.Integer()); }},
+     [](const Cell& c, TrialRow* r) { r->summary.fallbacks = c.Count(); }},
     {"brakes", [](const TrialRow& r) { return std::to_string(r.summary.brakes); },
-     [](const Cell& c, TrialRow* r) { r->summary.brakes = int(c.Integer()); }},
+     [](const Cell& c, TrialRow* r) { r->summary.brakes = c.Count(); }},
     {"regrown", [](const TrialRow& r) { return std::to_string(r.summary.regrown); },
-     [](const Cell& c, TrialRow* r) { r->summary.regrown = int(c.Integer()); }},
+     [](const Cell& c, TrialRow* r) { r->summary.regrown = c.Count(); }},
     {"held_pairs", [](const TrialRow& r) { return std::to_string(r.summary.held_pairs); },
-     [](const Cell& c, TrialRow* r) { r->summary.held_pairs = int(c.Integer()); }},
+     [](const Cell& c, TrialRow* r) { r->summary.held_pairs = c.Count(); }},
     {"relaxed", [](const TrialRow& r) { return std::to_string(r.summary.relaxed); },
-     [](const Cell& c, TrialRow* r) { r->summary.relaxed = int(c.Integer()); }},
+     [](const Cell& c, TrialRow* r) { r->summary.relaxed = c.Count(); }},
     {"forward_out_of_reach",
      [](const TrialRow& r) { return std::to_string(r.summary.forward_out_of_reach); },
-     [](const Cell& c, TrialRow* r) { r->summary.forward_out_of_reach = int(c.Integer()); }},
+     [](const Cell& c, TrialRow* r) { r->summary.forward_out_of_reach = c.Count(); }},
     {"stalled", [](const TrialRow& r) { return std::string(r.summary.stalled ? "1" : "0"); },
-     [](const Cell& c, TrialRow* r) { r->summary.stalled = c.Integer() != 0; }},
+     [](const Cell& c, TrialRow* r) { r->summary.stalled = c.Flag(); }},
     {"solver", [](const TrialRow& r) { return std::string(ToString(r.solver)); },
      [](const Cell& c, TrialRow* r) {
        if (!ParseSolverKind(c.text(), &r->solver)) c.Fail("unknown solver '" + c.text() + "'");
      }},
     {"solver_fallbacks",
      [](const TrialRow& r) { return std::to_string(r.summary.solver_fallbacks); },
-     [](const Cell& c, TrialRow* r) { r->summary.solver_fallbacks = int(c.Integer()); }},
+     [](const Cell& c, TrialRow* r) { r->summary.solver_fallbacks = c.Count(); }},
     {"deadlock_breaks", [](const TrialRow& r) { return std::to_string(r.summary.deadlock_breaks); },
-     [](const Cell& c, TrialRow* r) { r->summary.deadlock_breaks = int(c.Integer()); }},
+     [](const Cell& c, TrialRow* r) { r->summary.deadlock_breaks = c.Count(); }},
 };
 constexpr size_t kColumnCount = sizeof(kColumns) / sizeof(kColumns[0]);
 

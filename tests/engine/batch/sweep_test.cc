@@ -22,6 +22,7 @@
 
 #include "engine/batch/results_csv.h"
 #include "engine/batch/sweep_summary.h"
+#include "engine/common/csv_cells.h"
 #include "engine/common/statistics.h"
 #include "engine/scene/scene.h"
 #include "engine/scene/trial_builder.h"
@@ -550,6 +551,32 @@ TEST(ResultsCsv, MalformedInputNamesTheFileAndLine) {
   bad_count.replace(bad_count.rfind(',') + 1, std::string::npos, "x");
   EXPECT_EQ(ParseError(with_line3(bad_count)),
             "shard/results.csv:3: column deadlock_breaks: not an integer ('x')");
+  // Rows no sweep writes: NaN and infinity, negative counts, a flag of 7, a
+  // trial number beyond int (once truncated to trial 0).
+  const auto field_set = [&](const char* column, const std::string& value) {
+    std::vector<std::string> cells = CsvCells(lines[1]),
+                             names = CsvCells(header.substr(0, header.size() - 1));
+    const size_t i = std::find(names.begin(), names.end(), column) - names.begin();
+    cells.at(i) = value;
+    std::string row;
+    for (const std::string& c : cells) row += (row.empty() ? "" : ",") + c;
+    return ParseError(with_line3(row));
+  };
+  EXPECT_EQ(field_set("tmt_s", "nan"),
+            "shard/results.csv:3: column tmt_s: not a finite number ('nan')");
+  EXPECT_EQ(field_set("human_x", "inf"),
+            "shard/results.csv:3: column human_x: not a finite number ('inf')");
+  EXPECT_EQ(field_set("collisions", "-2"),
+            "shard/results.csv:3: column collisions: must be from 0 to 2147483647 (got -2)");
+  EXPECT_EQ(field_set("trial", "4294967296"),
+            "shard/results.csv:3: column trial: must be from 0 to 2147483647 (got 4294967296)");
+  EXPECT_EQ(field_set("reached", "7"),
+            "shard/results.csv:3: column reached: must be 0 or 1 (got '7')");
+  EXPECT_EQ(field_set("stalled", ""),
+            "shard/results.csv:3: column stalled: must be 0 or 1 (got '')");
+  EXPECT_EQ(field_set("steps", std::string(100, '9')),
+            "shard/results.csv:3: column steps: must be from 0 to 2147483647 (got " +
+                std::string(24, '9') + "...)");
   // A results.csv from before the solver columns is refused, not misread.
   std::string old_header = header;
   old_header.replace(old_header.find(",solver,solver_fallbacks"), 24, "");
