@@ -12,6 +12,7 @@
 #include "app/frame_options.h"
 #include "app/human_option.h"
 #include "app/scene_options.h"
+#include "app/seed_option.h"
 #include "app/solver_option.h"
 #include "app/trial_report.h"
 #include "engine/common/atomic_file.h"
@@ -136,7 +137,7 @@ void AddRunCommand(CLI::App& app) {
                   "Output folder for trajectory.csv, trajectory.png and summary.json")
       ->capture_default_str();
   options->seed_option =
-      run->add_option("--seed", options->seed, "Random seed (default: the scene's sim.seed)");
+      AddSeedOption(run, &options->seed, "Random seed (default: the scene's sim.seed)");
   options->method_option = run->add_option("--method", options->method,
                                            "Guidance method (default: the scene's guidance.method)")
                                ->check(CLI::IsMember({"context", "no-context", "hand-off"}));

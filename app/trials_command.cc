@@ -343,7 +343,8 @@ void AddTrialsCommand(CLI::App& app) {
                 "part-way) and run only the others");
   cmd->add_option("--keys-dir", o->keys_dir,
                   "With --human keys: each trial replays DIR/METHOD/SCENE-LEVEL-START.keys");
-  cmd->add_option("--jobs,-j", o->jobs, "Worker processes (default: one per core)");
+  cmd->add_option("--jobs,-j", o->jobs, "Worker processes (default, or 0: one per core)")
+      ->check(CLI::Range(0, 256));
   cmd->add_option("--shard", o->shard, "Run only trial numbers t with t % N == I")
       ->capture_default_str();
   cmd->add_option("--out", o->out, "Output folder")->capture_default_str();

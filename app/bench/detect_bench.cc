@@ -9,6 +9,7 @@
 #include <string>
 
 #include "app/bench/bench.h"
+#include "app/seed_option.h"
 #include "engine/perception/detection_score.h"
 #include "engine/perception/detection_test_set.h"
 
@@ -98,8 +99,7 @@ void AddDetectBench(CLI::App* bench) {
   detect->add_option("--cases", o.cases, "Cases (each a view with and without the UAV)")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000000));
-  detect->add_option("--seed", o.seed, "Seed of the furniture and the cases")
-      ->capture_default_str();
+  AddSeedOption(detect, &o.seed, "Seed of the furniture and the cases")->capture_default_str();
   detect->add_option("--misses", o.misses,
                      "Folder for the images of the cases the detector got wrong");
   detect->callback([] { RunDetectBench(o); });

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "app/bench/bench.h"
+#include "app/seed_option.h"
 #include "engine/common/statistics.h"
 #include "engine/maps/map_generators.h"
 #include "engine/maps/map_server.h"
@@ -104,10 +105,13 @@ void AddMapBench(CLI::App* bench) {
   static int repeats = 5, queries = 1000;
   static std::uint64_t map_seed = 1;
   map->add_option("--map", file, "map_server YAML of the first map")->capture_default_str();
-  map->add_option("--repeats", repeats, "Builds per map (median)")->capture_default_str();
-  map->add_option("--queries", queries, "Route queries per map")->capture_default_str();
-  map->add_option("--seed", map_seed, "Seed of the maze and the query points")
-      ->capture_default_str();
+  map->add_option("--repeats", repeats, "Builds per map (median)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
+  map->add_option("--queries", queries, "Route queries per map")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100000000));
+  AddSeedOption(map, &map_seed, "Seed of the maze and the query points")->capture_default_str();
   map->callback([] { RunMapBench(file, repeats, queries, map_seed); });
 }
 

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "app/bench/bench.h"
+#include "app/seed_option.h"
 #include "app/solver_option.h"
 #include "engine/batch/sweep.h"
 #include "engine/common/atomic_file.h"
@@ -329,7 +330,7 @@ void AddMpcBench(CLI::App* bench) {
       "mpc", "Receding-horizon NMPC solves along a bent corridor, warm and cold");
   static MpcBenchOptions options;
   guidance::IpoptSettings& settings = options.ipopt;
-  mpc->add_option("--seed", options.seed, "Seed of the start jitter")->capture_default_str();
+  AddSeedOption(mpc, &options.seed, "Seed of the start jitter")->capture_default_str();
   AddSolverOption(mpc, &options.solver,
                   std::string("NMPC backend of the closed loop, ipopt or structured (default: ") +
                       engine::ToString(engine::kDefaultSolver) + ")");

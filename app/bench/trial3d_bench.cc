@@ -11,6 +11,7 @@
 
 #include "app/bench/bench.h"
 #include "app/scene_options.h"
+#include "app/seed_option.h"
 #include "engine/common/statistics.h"
 #include "engine/recording/rendered_sight.h"
 #include "engine/scene/scene.h"
@@ -108,7 +109,7 @@ void AddTrial3dBench(CLI::App* bench) {
       "trial3d", "A whole campus trial with the vision person: realtime factor and step parts");
   cmd->add_option("scene", o->scene, "Mesh scene (YAML)")->capture_default_str();
   AddMessinessOption(cmd, &o->messiness)->capture_default_str();
-  cmd->add_option("--seed", o->seed, "Scene seed (furniture)")->capture_default_str();
+  AddSeedOption(cmd, &o->seed, "Scene seed (furniture)")->capture_default_str();
   cmd->callback([o] { RunTrial3dBench(*o); });
 }
 

@@ -73,7 +73,9 @@ void AddTrialsBench(CLI::App* bench) {
   static std::optional<engine::SolverKind> trial_solver;
   trials->add_option("scenes", trial_scenes, "Scene files")->capture_default_str();
   trials->add_option("--starts", trial_starts, "Starts per scene")->capture_default_str();
-  trials->add_option("--jobs", trial_jobs, "Worker processes")->capture_default_str();
+  trials->add_option("--jobs", trial_jobs, "Worker processes")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 256));
   trials->add_option("--min-distance", trial_min_distance, "Least start distance to the exit (m)")
       ->capture_default_str();
   AddSolverOption(trials, &trial_solver,

@@ -13,6 +13,7 @@
 
 #include "app/bench/bench.h"
 #include "app/scene_options.h"
+#include "app/seed_option.h"
 #include "engine/common/statistics.h"
 #include "engine/scene/mesh_world_builder.h"
 #include "engine/scene/scene.h"
@@ -170,7 +171,7 @@ void AddWorldBench(CLI::App* bench) {
   world->add_option("--queries", o.queries, "Line-of-sight queries")
       ->capture_default_str()
       ->check(CLI::Range(1000, 100000000));
-  world->add_option("--seed", o.seed, "Seed of the query points")->capture_default_str();
+  AddSeedOption(world, &o.seed, "Seed of the query points")->capture_default_str();
   world->callback([] { RunWorldBench(o); });
 }
 

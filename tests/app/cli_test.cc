@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "engine/sim/solver_kind.h"
@@ -210,6 +211,42 @@ TEST(Cli, BadSolverFailsWithOneLine) {
   ExpectOneLineError(compare);
   EXPECT_THAT(compare.err, HasSubstr("--compare"));
   EXPECT_TRUE(compare.out.empty()) << compare.out;
+}
+
+// Numbers the command line once took silently (issue 17): a seed of -1 or
+// 2^64 (wrapped round), negative jobs, and benchmark counts of 0 or below
+// (bench map --repeats 0 crashed).
+TEST(Cli, SeedsJobsAndBenchmarkCountsOutOfRangeFailWithOneLine) {
+  const TempDir dir;
+  const std::string out = " --out " + Quote((dir / "o").string());
+  const std::pair<std::string, std::string> cases[] = {
+      {"run --seed -1" + out,
+       "--seed: must be an integer from 0 to 18446744073709551615 (got '-1')"},
+      {"run --seed 18446744073709551616" + out, "(got '18446744073709551616')"},
+      {"run --seed +3" + out, "(got '+3')"},
+      {"bench mpc --seed -5", "--seed: must be an integer"},
+      {"bench map --seed 1e3", "--seed: must be an integer"},
+      {"bench world --seed -1", "--seed: must be an integer"},
+      {"bench detect --seed x", "--seed: must be an integer"},
+      {"bench trial3d --seed -1", "--seed: must be an integer"},
+      {"bench map --repeats 0", "--repeats: Value 0 not in range 1 to 1000"},
+      {"bench map --queries -1", "--queries: Value -1 not in range"},
+      {"bench trials --jobs 0", "--jobs: Value 0 not in range 1 to 256"},
+      {"trials scenes/simple.yaml --jobs -1" + out, "--jobs: Value -1 not in range 0 to 256"},
+  };
+  for (const auto& [args, message] : cases) {
+    SCOPED_TRACE(args);
+    const Output o = Evacsim(args);
+    ExpectOneLineError(o);
+    EXPECT_EQ(o.exit_code, 2);
+    EXPECT_THAT(o.err, HasSubstr(message));
+    EXPECT_TRUE(o.out.empty()) << o.out;
+  }
+  EXPECT_FALSE(fs::exists(dir / "o"));
+  // The largest seed is a seed.
+  const std::string scene = WriteShortScene(dir, "");
+  const Output big = Evacsim("run " + Quote(scene) + " --seed 18446744073709551615" + out);
+  EXPECT_EQ(big.exit_code, 0) << big.err;
 }
 
 TEST(Cli, HandoffRunsWithoutAGuideAndHasNoAttentionRate) {
