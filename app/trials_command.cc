@@ -21,6 +21,7 @@
 #include "engine/batch/sweep.h"
 #include "engine/batch/sweep_summary.h"
 #include "engine/common/atomic_file.h"
+#include "engine/common/printable.h"
 #include "engine/common/read_file.h"
 #include "engine/scene/trial_builder.h"
 
@@ -69,7 +70,8 @@ void ParseShard(const std::string& text, engine::SweepOptions* options) {
   char slash = 0, extra = 0;
   if (std::sscanf(text.c_str(), "%d%c%d%c", &index, &slash, &count, &extra) != 3 || slash != '/' ||
       count < 1 || index < 0 || index >= count) {
-    throw std::runtime_error("--shard must be I/N with 0 <= I < N (got '" + text + "')");
+    throw std::runtime_error("--shard must be I/N with 0 <= I < N (got '" +
+                             engine::Printable(text) + "')");
   }
   options->shard = index;
   options->shards = count;

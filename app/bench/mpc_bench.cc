@@ -22,6 +22,7 @@
 #include "app/solver_option.h"
 #include "engine/batch/sweep.h"
 #include "engine/common/atomic_file.h"
+#include "engine/common/printable.h"
 #include "engine/common/statistics.h"
 #include "engine/maps/map_generators.h"
 #include "engine/maps/map_server.h"
@@ -359,7 +360,8 @@ void AddMpcBench(CLI::App* bench) {
     for (const std::string& kv : ipopt_options) {
       const size_t eq = kv.find('=');
       if (eq == std::string::npos || eq == 0) {
-        throw std::invalid_argument("--ipopt-option needs NAME=VALUE (got '" + kv + "')");
+        throw std::invalid_argument("--ipopt-option needs NAME=VALUE (got '" +
+                                    engine::Printable(kv) + "')");
       }
       options.ipopt.options.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
     }

@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "engine/common/printable.h"
+
 namespace evacsim::engine {
 
 namespace {
@@ -75,9 +77,11 @@ void YamlReader::CheckMap(const Field& f, const std::string& where,
         const size_t d = EditDistance(name, a);
         if (d < best) best = d, hint = std::string(" (did you mean '") + a + "'?)";
       }
-      Fail(Line(key), "unknown key '" + name + "' in " + quoted + hint);
+      Fail(Line(key), "unknown key '" + Printable(name) + "' in " + quoted + hint);
     }
-    if (!seen.insert(name).second) Fail(Line(key), "duplicate key '" + name + "' in " + quoted);
+    if (!seen.insert(name).second) {
+      Fail(Line(key), "duplicate key '" + Printable(name) + "' in " + quoted);
+    }
   }
 }
 
@@ -107,7 +111,7 @@ std::string YamlReader::Got(const YAML::Node& node) {
   if (node.IsNull()) return "nothing";
   if (node.IsSequence()) return "a list of " + std::to_string(node.size());
   if (node.IsMap()) return "a mapping";
-  return "'" + node.Scalar() + "'";
+  return "'" + Printable(node.Scalar()) + "'";
 }
 
 double YamlReader::Number(const Field& f, const std::string& name) const {

@@ -2,6 +2,8 @@
 
 #include <string>
 
+#include "engine/common/printable.h"
+
 namespace evacsim::engine {
 namespace {
 
@@ -45,7 +47,7 @@ void ReadSceneMesh(const YamlReader& r, const Field& mesh, SceneMesh* out) {
     Axis axis;
     const std::string text = r.String(f, "world.mesh.up");
     if (!ParseAxis(text, &axis)) {
-      r.Fail(f.line, "'world.mesh.up' must be x, y or z (got '" + text.substr(0, 20) + "')");
+      r.Fail(f.line, "'world.mesh.up' must be x, y or z (got '" + Printable(text) + "')");
     }
     out->up = axis;
   }

@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <string>
 
+#include "engine/common/printable.h"
 #include "engine/common/read_file.h"
 #include "engine/common/yaml_reader.h"
 #include "engine/scene/mesh_scene_reader.h"
@@ -120,21 +121,23 @@ void ReadGuidanceChoices(const YamlReader& r, const Field& map, SceneGuidance* g
   if (const Field f = YamlReader::Get(map, "method")) {
     const std::string text = r.String(f, "guidance.method");
     if (!ParseGuidanceMethod(text, &g->method)) {
-      r.Fail(f.line,
-             "'guidance.method' must be context, no-context or hand-off (got '" + text + "')");
+      r.Fail(f.line, "'guidance.method' must be context, no-context or hand-off (got '" +
+                         Printable(text) + "')");
     }
   }
   if (const Field f = YamlReader::Get(map, "viewpoint")) {
     const std::string text = r.String(f, "guidance.viewpoint");
     if (text != "ahead" && text != "heading") {
-      r.Fail(f.line, "'guidance.viewpoint' must be ahead or heading (got '" + text + "')");
+      r.Fail(f.line,
+             "'guidance.viewpoint' must be ahead or heading (got '" + Printable(text) + "')");
     }
     g->viewpoint_ahead = text == "ahead";
   }
   if (const Field f = YamlReader::Get(map, "solver")) {
     const std::string text = r.String(f, "guidance.solver");
     if (!ParseSolverKind(text, &g->solver)) {
-      r.Fail(f.line, "'guidance.solver' must be ipopt or structured (got '" + text + "')");
+      r.Fail(f.line,
+             "'guidance.solver' must be ipopt or structured (got '" + Printable(text) + "')");
     }
   }
 }
@@ -205,7 +208,7 @@ void ReadHuman(const YamlReader& r, const Field& map, SceneHuman* h) {
   if (const Field f = YamlReader::Get(map, "model")) {
     const std::string text = r.String(f, "human.model");
     if (!ParseHumanModel(text, &h->model)) {
-      r.Fail(f.line, "'human.model' must be cone, vision or keys (got '" + text + "')");
+      r.Fail(f.line, "'human.model' must be cone, vision or keys (got '" + Printable(text) + "')");
     }
   }
   if (const Field f = YamlReader::Get(map, "keys_file")) {
@@ -254,7 +257,7 @@ void ReadUav(const YamlReader& r, const Field& map, SceneUav* uav) {
 void ReadMessiness(const YamlReader& r, const Field& f, Scene* scene) {
   const std::string text = r.String(f, "messiness");
   if (!ParseMessiness(text, &scene->messiness)) {
-    r.Fail(f.line, "'messiness' must be zero, medium or high (got '" + text.substr(0, 20) + "')");
+    r.Fail(f.line, "'messiness' must be zero, medium or high (got '" + Printable(text) + "')");
   }
   scene->messiness_line = f.line;
 }

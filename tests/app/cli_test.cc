@@ -249,6 +249,25 @@ TEST(Cli, SeedsJobsAndBenchmarkCountsOutOfRangeFailWithOneLine) {
   EXPECT_EQ(big.exit_code, 0) << big.err;
 }
 
+// A value of a megabyte, or a key of YAML's longest, is quoted cut short, its control bytes
+// escaped: the message stays one short line (issue 17 found 1 MB of stderr).
+TEST(Cli, AHugeValueOrKeyInASceneIsQuotedShort) {
+  const TempDir dir;
+  const std::string huge(1 << 20, 'x');
+  for (const std::string extra :
+       {"guidance: {method: " + huge + "}\n",
+        "guidance: {" + std::string(1000, 'k') + ": 1}\n",  // YAML's longest key
+        "guidance: {method: \"a\\tb\\u0001" + huge + "\"}\n", "human: {speed: " + huge + "}\n"}) {
+    const std::string scene = WriteShortScene(dir, extra);
+    const Output o = Evacsim("run " + Quote(scene) + " --out " + Quote((dir / "o").string()));
+    ExpectOneLineError(o);
+    EXPECT_THAT(o.err, HasSubstr(scene + ":5: "));
+    ASSERT_LT(o.err.size(), 400u) << o.err.substr(0, 400);
+    EXPECT_THAT(o.err, HasSubstr("..."));
+    EXPECT_FALSE(fs::exists(dir / "o"));
+  }
+}
+
 TEST(Cli, HandoffRunsWithoutAGuideAndHasNoAttentionRate) {
   const TempDir dir;
   const fs::path out = dir / "o";
