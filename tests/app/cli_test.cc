@@ -2,6 +2,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <stdlib.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -264,6 +265,45 @@ TEST(Cli, AHugeValueOrKeyInASceneIsQuotedShort) {
     EXPECT_THAT(o.err, HasSubstr(scene + ":5: "));
     ASSERT_LT(o.err.size(), 400u) << o.err.substr(0, 400);
     EXPECT_THAT(o.err, HasSubstr("..."));
+    EXPECT_FALSE(fs::exists(dir / "o"));
+  }
+}
+
+// Inputs that would be read without end or take gigabytes (issue 17):
+// /dev/zero, a FIFO with no writer, a sparse file over kMaxInputFileBytes.
+// Each is refused at once, before any byte is read into memory.
+TEST(Cli, InputsThatAreNotRegularFilesOrTooLargeAreRefusedAtOnce) {
+  const TempDir dir;
+  const fs::path fifo = dir / "scene.fifo", sparse = dir / "sparse.yaml";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  { std::ofstream(sparse) << "x"; }
+  fs::resize_file(sparse, 1LL << 31);  // 2 GiB, no block written
+  fs::create_directories(dir / "shard");
+  fs::create_symlink("/dev/zero", dir / "shard" / "results.csv");
+  const std::string map = (dir / "zero_map.yaml").string();
+  std::ofstream(map) << "image: /dev/zero\nresolution: 0.1\norigin: [0, 0, 0]\nnegate: 0\n"
+                        "occupied_thresh: 0.65\nfree_thresh: 0.196\n";
+  const std::string out = " --out " + Quote((dir / "o").string());
+  const std::pair<std::string, std::string> cases[] = {
+      {"run /dev/zero" + out, "/dev/zero: cannot read scene: not a regular file"},
+      {"run " + Quote(fifo.string()) + out,
+       fifo.string() + ": cannot read scene: not a regular file"},
+      {"run " + Quote(sparse.string()) + out,
+       sparse.string() + ": cannot read scene: it has 2147483648 bytes or more, over the limit of "
+                         "1073741824 (kMaxInputFileBytes)"},
+      {"merge " + Quote((dir / "shard").string()) + out,
+       "results.csv: cannot read results: not a regular file"},
+      {"map " + Quote(map) + out, "/dev/zero: cannot read image: not a regular file"},
+      {"run " + Quote(WriteShortScene(dir, "human: {model: keys, keys_file: /dev/zero}\n")) + out,
+       "/dev/zero: cannot read key file: not a regular file"},
+  };
+  for (const auto& [args, message] : cases) {
+    SCOPED_TRACE(args);
+    const Output o =
+        evacsim::testing::RunCommand("timeout 20 " + Quote(EVACSIM_BINARY) + " " + args);
+    ExpectOneLineError(o);
+    EXPECT_EQ(o.exit_code, 1);
+    EXPECT_THAT(o.err, HasSubstr(message));
     EXPECT_FALSE(fs::exists(dir / "o"));
   }
 }
