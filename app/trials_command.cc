@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -47,22 +48,36 @@ struct TrialsOptions {
   std::string keys_dir;
 };
 
-std::vector<engine::GuidanceMethod> ParseMethods(const std::string& text) {
-  std::vector<engine::GuidanceMethod> methods;
+// A comma-separated list for `flag`: each name once, at least one.
+template <typename T>
+std::vector<T> ParseNames(const std::string& text, const std::string& flag, const std::string& noun,
+                          const char* choices, bool (*parse)(const std::string&, T*)) {
+  std::vector<T> values;
   std::stringstream in(text);
   for (std::string name; std::getline(in, name, ',');) {
-    engine::GuidanceMethod m;
-    if (!engine::ParseGuidanceMethod(name, &m)) {
-      throw std::runtime_error("--methods: unknown method '" + name +
-                               "' (context, no-context or hand-off)");
+    T value;
+    if (!parse(name, &value)) {
+      throw std::runtime_error(flag + ": unknown " + noun + " '" + engine::Printable(name) + "' (" +
+                               choices + ")");
     }
-    if (std::find(methods.begin(), methods.end(), m) != methods.end()) {
-      throw std::runtime_error("--methods: '" + name + "' is given twice");
+    if (std::find(values.begin(), values.end(), value) != values.end()) {
+      throw std::runtime_error(flag + ": '" + engine::Printable(name) + "' is given twice");
     }
-    methods.push_back(m);
+    values.push_back(value);
   }
-  if (methods.empty()) throw std::runtime_error("--methods: no method given");
-  return methods;
+  if (values.empty()) throw std::runtime_error(flag + ": no " + noun + " given");
+  return values;
+}
+
+std::vector<engine::GuidanceMethod> ParseMethods(const std::string& text) {
+  return ParseNames(text, "--methods", "method", "context, no-context or hand-off",
+                    &engine::ParseGuidanceMethod);
+}
+
+// Empty: each scene at its own level.
+std::vector<engine::Messiness> ParseLevels(const std::string& text) {
+  if (text.empty()) return {};
+  return ParseNames(text, "--messiness", "level", "zero, medium or high", &engine::ParseMessiness);
 }
 
 void ParseShard(const std::string& text, engine::SweepOptions* options) {
@@ -75,24 +90,6 @@ void ParseShard(const std::string& text, engine::SweepOptions* options) {
   }
   options->shard = index;
   options->shards = count;
-}
-
-std::vector<engine::Messiness> ParseLevels(const std::string& text) {
-  std::vector<engine::Messiness> levels;
-  std::stringstream in(text);
-  for (std::string name; std::getline(in, name, ',');) {
-    engine::Messiness level;
-    if (!engine::ParseMessiness(name, &level)) {
-      throw std::runtime_error("--messiness: unknown level '" + name.substr(0, 20) +
-                               "' (zero, medium or high)");
-    }
-    if (std::find(levels.begin(), levels.end(), level) != levels.end()) {
-      throw std::runtime_error("--messiness: '" + name + "' is given twice");
-    }
-    levels.push_back(level);
-  }
-  if (!text.empty() && levels.empty()) throw std::runtime_error("--messiness: no level given");
-  return levels;
 }
 
 // Furniture needs a scene that says where it may stand.
@@ -131,10 +128,9 @@ Partials ReadPartials(const fs::path& out, bool resume) {
   }
   if (fs::exists(journal)) {
     p.source = journal.string();
+    std::set<int> seen;
     for (engine::TrialRow& r : engine::ReadRowJournal(journal)) {
-      const bool seen = std::any_of(p.finished.begin(), p.finished.end(),
-                                    [&](const engine::TrialRow& o) { return o.trial == r.trial; });
-      if (!seen) p.finished.push_back(std::move(r));
+      if (seen.insert(r.trial).second) p.finished.push_back(std::move(r));
     }
   } else if (fs::exists(results)) {
     p.source = results.string();
